@@ -1,0 +1,1 @@
+# owned by the bsdf module; see cmake/RbModule.cmake

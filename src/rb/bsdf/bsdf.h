@@ -1,0 +1,57 @@
+#pragma once
+// BSDF interface.
+//
+// Conventions (read these before writing a BSDF or an integrator):
+// - Every direction is a unit vector in the local shading frame (z = shading
+//   normal) and points AWAY from the surface (DESIGN §1, pbrt, Mitsuba).
+// - `wo` is the direction radiance leaves toward (the eye side of a path);
+//   `wi` is the direction radiance arrives from (the light side). So the
+//   rendering equation reads Lo(wo) = ∫ Li(wi) f(wi, wo) |cos θi| dwi.
+// - eval() returns f without the cosine. Directions in the lower hemisphere
+//   are valid: opaque BSDFs are two-sided (mirror-symmetric about the tangent
+//   plane, zero when wi and wo lie on opposite sides); dielectrics transmit
+//   between opposite sides.
+// - sample() draws wi given wo; `weight` = f·|cos θi| / pdfW.
+// - TransportMode::Importance is the adjoint used when tracing from lights:
+//   only refraction differs (no 1/η² radiance compression) [Veach 1997, §5.2].
+
+#include "rb/core/rgb.h"
+#include "rb/core/vec.h"
+
+#include <optional>
+#include <string>
+
+namespace rb {
+
+enum class TransportMode { Radiance, Importance };
+
+struct BsdfSample {
+    Vec3 wi;      ///< sampled incident direction, local frame
+    Rgb weight;   ///< f(wi, wo) |cos θi| / pdfW
+    float pdfW;   ///< solid-angle density of wi
+};
+
+class Bsdf {
+public:
+    virtual ~Bsdf() = default;
+
+    /// f(wi, wo) in 1/sr, no cosine.
+    virtual Rgb eval(Vec3 wi, Vec3 wo, TransportMode mode = TransportMode::Radiance) const = 0;
+    /// Solid-angle density with which sample(wo, ...) returns wi.
+    virtual float pdfW(Vec3 wi, Vec3 wo) const = 0;
+    /// Draws wi for a given wo. uLobe picks among lobes (reflect/refract, diffuse/specular).
+    virtual std::optional<BsdfSample> sample(Vec3 wo, float uLobe, Vec2 u,
+                                             TransportMode mode = TransportMode::Radiance) const = 0;
+    /// Directional albedo a(wo) = ∫ f(wi, wo) |cos θi| dwi, per channel, ≤ 1.
+    virtual Rgb albedo(Vec3 wo) const = 0;
+    /// Largest albedo over all wo and channels (the contraction bound λ of DESIGN §1).
+    virtual float maxAlbedo() const = 0;
+    /// True if light passes to the other side (dielectrics).
+    virtual bool transmits() const { return false; }
+    /// True for purely Lambertian surfaces: the bundle method's semi-iteration needs it.
+    virtual bool isDiffuse() const { return false; }
+    /// One line: type and parameters, for logs and `raybundle info`.
+    virtual std::string describe() const = 0;
+};
+
+}  // namespace rb

@@ -1,0 +1,58 @@
+#include "rb/core/atomic_file.h"
+#include "rb/core/error.h"
+#include "rb/core/frame.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace rb {
+
+TEST(InputError, MessageNamesFileLineAndColumn) {
+    InputError e(FileLoc{"scenes/a.json", 14, 9}, "/materials/2/reflectance: 1.3 is above 1");
+    EXPECT_STREQ(e.what(), "scenes/a.json:14:9: error: /materials/2/reflectance: 1.3 is above 1");
+    EXPECT_EQ(e.loc().line, 14);
+    InputError noLine(FileLoc{"x.obj"}, "bad");
+    EXPECT_STREQ(noLine.what(), "x.obj: error: bad");
+}
+
+TEST(Frame, IsOrthonormalForAnyNormal) {
+    for (Vec3 n : {Vec3(0, 0, 1), Vec3(0, 0, -1), Vec3(1, 0, 0), normalize(Vec3(1, -2, 3)),
+                   normalize(Vec3(0, 1e-4f, -1))}) {
+        Frame f(n);
+        EXPECT_NEAR(dot(f.s, f.t), 0, 1e-5);
+        EXPECT_NEAR(dot(f.s, f.n), 0, 1e-5);
+        EXPECT_NEAR(dot(f.t, f.n), 0, 1e-5);
+        EXPECT_NEAR(length(f.s), 1, 1e-5);
+        EXPECT_NEAR(length(f.t), 1, 1e-5);
+        Vec3 v = normalize(Vec3(0.3f, -0.5f, 0.8f));
+        Vec3 back = f.toWorld(f.toLocal(v));
+        EXPECT_NEAR(length(back - v), 0, 1e-5);
+    }
+}
+
+TEST(WriteAtomically, LeavesNoFileWhenWriterThrows) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / "rb_atomic_test";
+    fs::create_directories(dir);
+    std::string target = (dir / "out.txt").string();
+    fs::remove(target);
+    EXPECT_THROW(writeAtomically(target, [](const std::string&) { throw InputError("boom"); }), InputError);
+    EXPECT_FALSE(fs::exists(target));
+    EXPECT_TRUE(fs::is_empty(dir));
+    writeAtomically(target, [](const std::string& tmp) { std::ofstream(tmp) << "ok"; });
+    EXPECT_TRUE(fs::exists(target));
+    fs::remove_all(dir);
+}
+
+TEST(WriteAtomically, MissingFolderIsAnInputError) {
+    try {
+        writeAtomically("/nonexistent-folder-rb/out.exr", [](const std::string&) {});
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.loc().file, "/nonexistent-folder-rb/out.exr");
+    }
+}
+
+}  // namespace rb

@@ -1,0 +1,3 @@
+rb_module(NAME geometry
+  SOURCES patch.cpp camera.cpp
+  DEPS rb_core)

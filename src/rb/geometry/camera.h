@@ -1,0 +1,58 @@
+#pragma once
+// Pinhole camera. Raster coordinates: x right in [0, width), y down in
+// [0, height); pixel (i, j) covers [i, i+1) x [j, j+1).
+
+#include "rb/core/vec.h"
+
+#include <optional>
+
+namespace rb {
+
+struct Ray {
+    Vec3 o, d;                 ///< origin and unit direction
+    float tMin = 0.0f;
+    float tMax = INFINITY;
+};
+
+struct CameraDesc {
+    Vec3 position{0, 0, 0};
+    Vec3 lookAt{0, 0, 1};
+    Vec3 up{0, 1, 0};
+    float vfovDegrees = 40.0f;
+    int width = 256, height = 256;
+};
+
+class Camera {
+public:
+    Camera() : Camera(CameraDesc{}) {}
+    explicit Camera(const CameraDesc& desc);
+
+    const CameraDesc& desc() const { return m_desc; }
+    int width() const { return m_desc.width; }
+    int height() const { return m_desc.height; }
+    Vec3 position() const { return m_desc.position; }
+    Vec3 forward() const { return m_forward; }
+
+    /// Primary ray through raster point `raster`.
+    Ray generateRay(Vec2 raster) const;
+    /// Raster point that world point p projects to, if it lies in front of the
+    /// camera and inside the film.
+    std::optional<Vec2> project(Vec3 p) const;
+    /// Importance We(dir) of the pinhole for direction `dir` (unit, leaving the
+    /// camera), normalised so that a pixel measures the average radiance over
+    /// its footprint: We = 1 / (A_pixel · cos^4 θ) where A_pixel is the pixel's
+    /// area on the image plane at distance 1 [Veach 1997 §10.3; pbrt-v3 §16.1].
+    /// A light-tracing splat of power-carrying vertex with contribution C adds
+    /// C · We · cosθ / d² ... see lighttracer for the exact use.
+    float importance(Vec3 dir) const;
+    /// Area of one pixel on the image plane at distance 1 from the pinhole.
+    float pixelArea() const { return m_pixelArea; }
+
+private:
+    CameraDesc m_desc;
+    Vec3 m_forward, m_right, m_upv;   // orthonormal; m_right points to raster +x
+    float m_tanHalfV = 0, m_tanHalfH = 0;
+    float m_pixelArea = 0;
+};
+
+}  // namespace rb

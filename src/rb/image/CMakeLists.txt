@@ -1,0 +1,1 @@
+# owned by the image module; see cmake/RbModule.cmake

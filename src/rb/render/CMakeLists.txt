@@ -1,0 +1,1 @@
+# owned by the render module; see cmake/RbModule.cmake

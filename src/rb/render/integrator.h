@@ -1,0 +1,28 @@
+#pragma once
+// What every rendering method looks like to the driver: a sequence of
+// iterations (a pass of one sample per pixel for the path tracer, one global
+// direction for the ray-bundle method, one batch of chain steps for the light
+// tracers), each folded into a running image estimate.
+
+#include "rb/image/film.h"
+
+#include <cstdint>
+#include <string>
+
+namespace rb {
+
+class Integrator {
+public:
+    virtual ~Integrator() = default;
+    /// Performs iteration `index` (0, 1, 2, ... in order) and folds it into the image.
+    /// Must be deterministic given the settings' seed and thread count.
+    virtual void iterate(int64_t index) = 0;
+    /// The current estimate: the average of the iterations so far (after burn-in).
+    virtual Film image() const = 0;
+    /// What one iteration is called in progress output, e.g. "spp" or "iterations".
+    virtual std::string unitName() const { return "iterations"; }
+    /// One line with the method and all of its settings, logged at startup.
+    virtual std::string describe() const = 0;
+};
+
+}  // namespace rb

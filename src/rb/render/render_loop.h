@@ -1,0 +1,22 @@
+#pragma once
+// Runs an integrator for the requested iterations or time, shows progress on
+// stderr (when it is a terminal and not quiet) and hands out intermediate images.
+
+#include "rb/render/integrator.h"
+#include "rb/render/settings.h"
+
+#include <functional>
+
+namespace rb {
+
+struct RenderStats {
+    int64_t iterations = 0;
+    double seconds = 0;
+};
+
+/// `checkpoint(image, iterationsDone)` is called every writeEvery* and never
+/// for the final image, which the caller takes from integrator.image().
+RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
+                           const std::function<void(const Film&, int64_t)>& checkpoint = {});
+
+}  // namespace rb

@@ -1,0 +1,34 @@
+#pragma once
+// The project's pseudo-random generator: PCG32 (pcg-cpp). Streams are chosen
+// per (seed, task index), never per thread, so scheduling cannot change results.
+
+#include "rb/core/vec.h"
+
+#include <pcg_random.hpp>
+
+#include <cstdint>
+
+namespace rb {
+
+class Rng {
+public:
+    explicit Rng(uint64_t seed = 0, uint64_t stream = 0) : m_pcg(seed, stream) {}
+    /// Uniform in [0, 1).
+    float next1D() {
+        // 24 high bits give every float in [0,1) with spacing 2^-24, never 1.0f.
+        return float(m_pcg() >> 8) * 0x1p-24f;
+    }
+    double next1Dd() {
+        uint64_t hi = m_pcg(), lo = m_pcg();
+        return double(((hi << 32) | lo) >> 11) * 0x1p-53;
+    }
+    Vec2 next2D() { float a = next1D(); return {a, next1D()}; }
+    uint32_t nextU32() { return m_pcg(); }
+    /// Uniform integer in [0, n).
+    uint32_t nextBelow(uint32_t n) { return m_pcg(n); }
+
+private:
+    pcg32 m_pcg;
+};
+
+}  // namespace rb

@@ -1,0 +1,1 @@
+# owned by the scene module; see cmake/RbModule.cmake

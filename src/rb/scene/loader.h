@@ -1,0 +1,28 @@
+#pragma once
+// Entry point for every way a user names a scene: a built-in name
+// ("cornell", "furnace", optionally with parameters as
+// "furnace:albedo=0.5,emission=0.5"), a JSON scene file (.json) or a plain
+// OBJ+MTL file (.obj). Errors are InputError with file, line and field.
+
+#include "rb/scene/scene.h"
+
+#include <memory>
+#include <string>
+
+namespace rb {
+
+struct LoadOptions {
+    /// Subdivide uniformly until there are about this many patches (0: as modelled).
+    int targetPatches = 0;
+    /// Subdivide until no patch edge is longer than this, in scene units (0: off).
+    float maxPatchEdge = 0;
+    /// Override the camera's resolution (0: keep).
+    int width = 0, height = 0;
+};
+
+std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options = {});
+
+/// Names accepted by loadScene() without a file.
+std::vector<std::string> builtinSceneNames();
+
+}  // namespace rb

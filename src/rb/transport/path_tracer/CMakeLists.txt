@@ -1,0 +1,1 @@
+# owned by the path_tracer module
