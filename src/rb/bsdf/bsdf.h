@@ -43,6 +43,9 @@ public:
     virtual std::optional<BsdfSample> sample(Vec3 wo, float uLobe, Vec2 u,
                                              TransportMode mode = TransportMode::Radiance) const = 0;
     /// Directional albedo a(wo) = ∫ f(wi, wo) |cos θi| dwi, per channel, ≤ 1.
+    /// For transmitting BSDFs f is the Importance-mode one here: a(wo) is the
+    /// fraction of the power arriving from wo that is scattered (the
+    /// Radiance-mode integral exceeds 1 inside a denser medium).
     virtual Rgb albedo(Vec3 wo) const = 0;
     /// Largest albedo over all wo and channels (the contraction bound λ of DESIGN §1).
     virtual float maxAlbedo() const = 0;

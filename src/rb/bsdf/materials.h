@@ -20,10 +20,12 @@ std::unique_ptr<Bsdf> makeLambert(Rgb reflectance);
 std::unique_ptr<Bsdf> makePhong(Rgb kd, Rgb ks, float exponent);
 
 /// Conductor: GGX microfacet lobe with the exact conductor Fresnel term for a
-/// complex index eta + i k (per RGB channel). roughness is the GGX alpha.
+/// complex index eta + i k (per RGB channel). roughness is the GGX alpha,
+/// clamped to ≥ 1e-3 (kMinAlpha): the bundle method needs a finite eval().
 std::unique_ptr<Bsdf> makeRoughConductor(Rgb eta, Rgb k, float roughness);
 
-/// Complex index of refraction presets for metals, sampled at ~650/550/450 nm.
+/// Complex index of refraction presets for metals: linear-RGB projections of
+/// measured spectra (sources in conductor_presets.cpp).
 struct ConductorPreset {
     std::string name;
     Rgb eta, k;
@@ -34,6 +36,8 @@ std::vector<std::string> conductorPresetNames();
 
 /// Rough dielectric (GGX) with reflection and refraction [Walter et al. 2007].
 /// ior is interior/exterior; the exterior is the side the shading normal points to.
+/// tint multiplies transmission only. roughness is clamped like the conductor's.
+/// Requires |ior - 1| > 1e-4: at ior = 1 refraction is a delta, which eval() cannot hold.
 std::unique_ptr<Bsdf> makeRoughDielectric(float ior, float roughness, Rgb tint = Rgb(1.0f));
 
 }  // namespace rb

@@ -40,6 +40,10 @@ std::optional<Vec2> Camera::project(Vec3 p) const {
 float Camera::importance(Vec3 dir) const {
     float c = dot(dir, m_forward);
     if (c <= 0) return 0.0f;
+    // We is zero off the film: without this a light tracer that forgot the
+    // project() test would splat light from outside the field of view.
+    float sx = dot(dir, m_right) / c, sy = dot(dir, m_upv) / c;
+    if (!(std::fabs(sx) <= m_tanHalfH && std::fabs(sy) <= m_tanHalfV)) return 0.0f;
     return 1.0f / (m_pixelArea * c * c * c * c);
 }
 

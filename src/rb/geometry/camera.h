@@ -40,10 +40,13 @@ public:
     std::optional<Vec2> project(Vec3 p) const;
     /// Importance We(dir) of the pinhole for direction `dir` (unit, leaving the
     /// camera), normalised so that a pixel measures the average radiance over
-    /// its footprint: We = 1 / (A_pixel · cos^4 θ) where A_pixel is the pixel's
-    /// area on the image plane at distance 1 [Veach 1997 §10.3; pbrt-v3 §16.1].
-    /// A light-tracing splat of power-carrying vertex with contribution C adds
-    /// C · We · cosθ / d² ... see lighttracer for the exact use.
+    /// its footprint: ∫_pixel We cosθ dω = 1, so We = 1 / (A_pixel · cos^4 θ)
+    /// where A_pixel is the pixel's area on the image plane at distance 1
+    /// [Veach 1997 §10.3; pbrt-v3 §16.1]. Zero outside the film.
+    /// A light-tracing vertex x, at distance d from the pinhole, carrying power
+    /// β (already divided by the number of paths) and scattered by f towards the
+    /// camera adds β · f · |cosθ_x| · We(dir) · cosθ / d² to the pixel that
+    /// project(x) returns (θ_x: at x, between its normal and the camera).
     float importance(Vec3 dir) const;
     /// Area of one pixel on the image plane at distance 1 from the pinhole.
     float pixelArea() const { return m_pixelArea; }

@@ -1,1 +1,4 @@
-# owned by the render module; see cmake/RbModule.cmake
+rb_module(NAME render
+  SOURCES settings.cpp progress.cpp render_loop.cpp
+  DEPS rb_image rb_core
+  TESTS render_test.cpp)

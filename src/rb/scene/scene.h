@@ -10,7 +10,9 @@
 #include "rb/geometry/ray_caster.h"
 #include "rb/scene/emitters.h"
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,16 @@ struct Material {
     /// One-sided diffuse emission: radiance Le leaving the front (geometric-normal) side.
     Rgb emission;
     bool isEmitter() const { return !emission.isBlack(); }
+};
+
+/// The optional "render" block of a JSON scene (docs/scene-format.md): defaults the
+/// CLI uses where its own flags are absent. Empty/zero fields were not given.
+struct SceneRenderHints {
+    std::string method;                 ///< e.g. "bundle", "pt"; "" = not given
+    int64_t iterations = 0;             ///< 0 = not given
+    int patches = 0;                    ///< target patch count; 0 = not given (loadScene applies it)
+    std::optional<uint64_t> seed;       ///< not given = nullopt
+    bool empty() const { return method.empty() && iterations == 0 && patches == 0 && !seed; }
 };
 
 struct SceneObject {
@@ -61,6 +73,14 @@ public:
     /// Largest directional albedo of any material (contraction λ, DESIGN §1).
     float maxAlbedo() const;
 
+    /// Render defaults from the scene file (empty for built-ins and plain OBJ/PLY).
+    const SceneRenderHints& renderHints() const { return m_renderHints; }
+    void setRenderHints(const SceneRenderHints& h) { m_renderHints = h; }
+    /// Triangles after fan-triangulating the input faces, before subdivision
+    /// (degenerate ones dropped), for `raybundle info`.
+    size_t inputTriangles() const { return m_inputTriangles; }
+    void setInputTriangles(size_t n) { m_inputTriangles = n; }
+
 private:
     std::string m_name;
     Camera m_camera;
@@ -71,6 +91,8 @@ private:
     Bounds3 m_bounds;
     std::unique_ptr<RayCaster> m_rayCaster;
     EmitterSampler m_emitters;
+    SceneRenderHints m_renderHints;
+    size_t m_inputTriangles = 0;
 };
 
 }  // namespace rb

@@ -2,3 +2,6 @@
 add_subdirectory(path_tracer)
 add_subdirectory(bundle)
 add_subdirectory(light)
+rb_module(NAME transport
+  SOURCES methods.cpp
+  DEPS rb_path_tracer rb_bundle rb_light rb_render)

@@ -1,1 +1,29 @@
-# owned by the bundle module
+# Operator B: global ray-bundle stochastic iteration (DESIGN §3).
+rb_module(NAME bundle
+  SOURCES
+    bundle_options.cpp
+    visibility_map.cpp
+    patch_state.cpp
+    exact_engine.cpp
+    painter_engine.cpp
+    transfer.cpp
+    reflection.cpp
+    item_buffer.cpp
+    eye_estimate.cpp
+    bundle_iteration.cpp
+    bundle_integrator.cpp
+  DEPS rb_scene rb_image TBB::tbb
+  TESTS
+    visibility_map_test.cpp
+    engine_test.cpp
+    furnace_test.cpp
+    determinism_test.cpp
+  TEST_LABELS stat)
+
+# Cross-method comparison with the path tracer: minutes, so its own binary and label.
+if(RB_BUILD_TESTS)
+  add_executable(rb_bundle_slow_tests cornell_test.cpp)
+  target_link_libraries(rb_bundle_slow_tests PRIVATE rb_bundle rb_path_tracer rb_warnings GTest::gtest_main)
+  gtest_discover_tests(rb_bundle_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,0 +1,42 @@
+// raybundle: global illumination by stochastic iteration [Szirmay-Kalos 1998].
+// This file only dispatches to the subcommands; all rendering lives in the library.
+
+#include "commands.h"
+
+#include "rb/core/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+    CLI::App app{"raybundle: physically based global illumination by stochastic iteration"};
+    app.require_subcommand(1);
+    rb::cli::RenderCommand render(app);
+    rb::cli::InfoCommand info(app);
+    rb::cli::CompareCommand compare(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // Every user mistake exits with 2, CLI11's own codes included.
+        app.exit(e);
+        return rb::kInputErrorExitCode;
+    }
+    try {
+        if (app.got_subcommand(render.app)) return render.run();
+        if (app.got_subcommand(info.app)) return info.run();
+        if (app.got_subcommand(compare.app)) return compare.run();
+    } catch (const rb::InputError& e) {
+        std::fprintf(stderr, "raybundle: %s\n", e.what());
+        return rb::kInputErrorExitCode;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "raybundle: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 1;
+}

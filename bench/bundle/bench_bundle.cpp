@@ -1,0 +1,69 @@
+// One ray-bundle iteration (transfer, image estimate, reflection) on the
+// tessellated Cornell box, 512² map and 512² image, per engine and thread count.
+//   bench_bundle --benchmark_filter=Cornell
+// Counters: ms per phase per iteration, iterations/s (wall clock).
+
+#include "rb/scene/loader.h"
+#include "rb/transport/bundle/bundle_iteration.h"
+
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <map>
+#include <memory>
+
+namespace rb {
+namespace {
+
+const Scene& cornell(int patches) {
+    static std::map<int, std::unique_ptr<Scene>> cache;
+    auto& s = cache[patches];
+    if (!s) {
+        LoadOptions lo;
+        lo.targetPatches = patches;
+        lo.width = lo.height = 512;
+        s = loadScene("cornell", lo);
+    }
+    return *s;
+}
+
+/// Args: target patches, threads, engine (0 exact, 1 painter), eye samples per iteration (0 = all 4).
+void BM_BundleIteration(benchmark::State& state) {
+    const Scene& scene = cornell(int(state.range(0)));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(1)));
+    RenderSettings settings;
+    BundleOptions options;
+    options.mapResolution = 512;
+    options.engine = state.range(2) == 0 ? BundleOptions::Engine::Exact : BundleOptions::Engine::Painter;
+    options.eyeSamplesPerIteration = int(state.range(3));
+    BundleIteration it(scene, settings, options);
+    for (int i = 0; i < 3; ++i) it.step(true);  // warm the buffers
+    it.resetTimes();
+    int64_t n = 0;
+    for (auto _ : state) {
+        it.step(true);
+        ++n;
+    }
+    const PhaseTimes& t = it.times();
+    state.counters["patches"] = double(scene.patches().size());
+    state.counters["raster_ms"] = 1e3 * t.raster / double(n);
+    state.counters["transfer_ms"] = 1e3 * t.transfer / double(n);
+    state.counters["reflect_ms"] = 1e3 * t.reflection / double(n);
+    state.counters["image_ms"] = 1e3 * t.image / double(n);
+    state.counters["it/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
+    state.counters["B/patch"] = it.bytesPerPatch();
+    state.counters["scratchMB"] = double(it.engineScratchBytes()) / 1e6;
+}
+
+BENCHMARK(BM_BundleIteration)
+    ->ArgNames({"patches", "threads", "painter", "eyeSpi"})
+    ->ArgsProduct({{10000, 50000}, {1, 2}, {0, 1}, {1}})
+    ->Args({50000, 2, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
+
+}  // namespace
+}  // namespace rb
+
+BENCHMARK_MAIN();

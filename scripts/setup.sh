@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency from Debian 12's packages. Idempotent:
+# packages already present are skipped, and nothing runs apt when all are there.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libembree-dev        # ray casting (Embree 3)
+  libtbb-dev           # threads (oneTBB)
+  libopenexr-dev libimath-dev  # EXR images
+  libpng-dev           # PNG images
+  nlohmann-json3-dev   # JSON scenes
+  libcli11-dev         # command line
+  libpcg-cpp-dev       # PCG32 random numbers
+  libtinyobjloader-dev # OBJ/MTL meshes
+  libgtest-dev libgmock-dev  # tests
+  libbenchmark-dev     # benchmarks
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages are installed"
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+echo "setup: installing ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

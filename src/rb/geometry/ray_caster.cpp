@@ -1,0 +1,178 @@
+#include "rb/geometry/ray_caster.h"
+
+#include "rb/core/check.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace rb {
+
+namespace {
+
+// An Embree API error is a bug in how we drive Embree (bad buffer, use after
+// release), never bad user input, so it aborts like RB_CHECK [STYLE §9, §13].
+void embreeErrorFunction(void* /*userPtr*/, RTCError code, const char* message) {
+    std::fprintf(stderr, "%s:%d: internal check failed: Embree error %d: %s\n", __FILE__, __LINE__,
+                 int(code), message ? message : "(no message)");
+    std::abort();
+}
+
+// Owning handles: each releases its Embree object exactly once.
+struct DeviceHandle {
+    RTCDevice device = nullptr;
+    DeviceHandle() {
+        device = rtcNewDevice(nullptr);
+        // The error callback cannot be registered before the device exists, so a
+        // failed creation is reported through rtcGetDeviceError(nullptr).
+        if (!device) {
+            std::fprintf(stderr, "%s:%d: internal check failed: rtcNewDevice failed (error %d)\n", __FILE__,
+                         __LINE__, int(rtcGetDeviceError(nullptr)));
+            std::abort();
+        }
+        rtcSetDeviceErrorFunction(device, embreeErrorFunction, nullptr);
+    }
+    ~DeviceHandle() { rtcReleaseDevice(device); }
+    DeviceHandle(const DeviceHandle&) = delete;
+    DeviceHandle& operator=(const DeviceHandle&) = delete;
+};
+
+struct SceneHandle {
+    RTCScene scene = nullptr;
+    explicit SceneHandle(RTCDevice device) : scene(rtcNewScene(device)) { RB_CHECK(scene != nullptr); }
+    ~SceneHandle() { rtcReleaseScene(scene); }
+    SceneHandle(const SceneHandle&) = delete;
+    SceneHandle& operator=(const SceneHandle&) = delete;
+};
+
+/// Offset scale for a point: relative to its largest coordinate, with an
+/// absolute floor of kRayEpsilon for scenes whose coordinates are below 1.
+///
+/// 1e-4 relative is ~800 float ulps (2^-23 ≈ 1.2e-7) of the coordinate
+/// magnitude, far above the few-ulp error of a hit point rebuilt from
+/// barycentrics or from o + t·d (for t up to ~100·|p|), and still invisible:
+/// 0.05 mm in the 556 mm Cornell box, 0.1 mm in a metre-sized room.
+constexpr float kRayEpsilon = 1e-4f;
+
+float offsetScale(Vec3 p) { return kRayEpsilon * std::max(1.0f, maxAbsComponent(p)); }
+
+/// p pushed off its surface (normal n) towards the side `towards` points to.
+Vec3 offsetPoint(Vec3 p, Vec3 n, Vec3 towards) {
+    float side = dot(towards, n) >= 0 ? 1.0f : -1.0f;
+    return p + n * (side * offsetScale(p));
+}
+
+RTCRay toRtcRay(const Ray& ray) {
+    RTCRay r{};
+    r.org_x = ray.o.x;
+    r.org_y = ray.o.y;
+    r.org_z = ray.o.z;
+    r.dir_x = ray.d.x;
+    r.dir_y = ray.d.y;
+    r.dir_z = ray.d.z;
+    r.tnear = ray.tMin;
+    r.tfar = ray.tMax;
+    r.time = 0.0f;
+    r.mask = 0xFFFFFFFFu;
+    r.id = 0;
+    r.flags = 0;
+    return r;
+}
+
+}  // namespace
+
+struct RayCaster::Impl {
+    DeviceHandle device;
+    SceneHandle scene{device.device};
+    size_t patchCount = 0;
+};
+
+RayCaster::RayCaster(std::span<const Patch> patches) : m_impl(std::make_unique<Impl>()) {
+    RTCScene scene = m_impl->scene.scene;
+    m_impl->patchCount = patches.size();
+    // ROBUST: watertight edge tests, so rays through shared edges and vertices of
+    // the tessellation never slip between two patches [Embree 3 API, rtcSetSceneFlags].
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+
+    if (!patches.empty()) {
+        RB_CHECK(patches.size() <= size_t(0xFFFFFFFEu) / 3);
+        RTCGeometry geom = rtcNewGeometry(m_impl->device.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        RB_CHECK(geom != nullptr);
+        rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+        // Unshared vertices (3 per patch): patches are independent finite elements,
+        // and primID == patch index needs no lookup table. Embree pads new vertex
+        // buffers itself for its 16-byte loads.
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * patches.size()));
+        auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), patches.size()));
+        RB_CHECK(vertices != nullptr && indices != nullptr);
+        for (size_t i = 0; i < patches.size(); ++i) {
+            for (int k = 0; k < 3; ++k) {
+                size_t v = 3 * i + size_t(k);
+                vertices[3 * v + 0] = patches[i].p[k].x;
+                vertices[3 * v + 1] = patches[i].p[k].y;
+                vertices[3 * v + 2] = patches[i].p[k].z;
+                indices[v] = uint32_t(v);
+            }
+        }
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(scene, geom);
+        // The scene holds its own reference.
+        rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(scene);
+}
+
+RayCaster::~RayCaster() = default;
+
+std::optional<Hit> RayCaster::intersect(const Ray& ray) const {
+    // Everything per query lives on this stack frame, so concurrent calls on a
+    // committed scene share no mutable state.
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rayHit{};
+    rayHit.ray = toRtcRay(ray);
+    rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(m_impl->scene.scene, &context, &rayHit);
+    if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    RB_CHECK(rayHit.hit.primID < m_impl->patchCount);
+    // Embree's hit point is (1-u-v) p0 + u p1 + v p2, which is Patch::point's (b1, b2).
+    return Hit{rayHit.hit.primID, rayHit.ray.tfar, Vec2(rayHit.hit.u, rayHit.hit.v)};
+}
+
+bool RayCaster::occluded(const Ray& ray) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay r = toRtcRay(ray);
+    rtcOccluded1(m_impl->scene.scene, &context, &r);
+    // Embree marks an occluded ray by setting tfar to -inf.
+    return r.tfar < 0.0f;
+}
+
+Ray spawnRay(Vec3 p, Vec3 ng, Vec3 d) {
+    // Moving the origin off the plane to d's side means the ray can only move
+    // away from the plane, so tMin = 0 cannot produce a self-hit, even at grazing
+    // angles where a tMin offset along d would not help.
+    return Ray{offsetPoint(p, ng, d), d, 0.0f, INFINITY};
+}
+
+Ray spawnRayTo(Vec3 p, Vec3 ng, Vec3 q, Vec3 nq) {
+    Vec3 o = offsetPoint(p, ng, q - p);
+    // The target is pulled off its own surface towards the origin's side, so
+    // the segment's two ends lie strictly in front of both surfaces.
+    Vec3 target = lengthSquared(nq) > 0 ? offsetPoint(q, nq, o - q) : q;
+    Vec3 d = target - o;
+    float dist = length(d);
+    if (!(dist > 0)) return Ray{o, ng, 0.0f, 0.0f};  // coincident ends: nothing can block
+    // A relative shortening on top, so rounding in t cannot reach q's surface.
+    return Ray{o, d / dist, 0.0f, dist * (1.0f - kRayEpsilon)};
+}
+
+}  // namespace rb

@@ -1,0 +1,32 @@
+#pragma once
+// Internals shared by the image readers and writers; not part of the API.
+// Encoders produce bytes in memory and one checked write puts them on disk,
+// so a full disk or a size limit surfaces as an InputError instead of a
+// silently truncated file (OpenEXR swallows errors in its destructors).
+
+#include "rb/image/film.h"
+
+#include <string>
+#include <vector>
+
+namespace rb::detail {
+
+/// Writes `bytes` to tmpPath, checking every step including fclose; throws
+/// InputError naming `targetPath` on failure.
+void writeBytes(const std::string& tmpPath, const std::string& targetPath, const std::vector<char>& bytes);
+
+/// Encodes a film as an OpenEXR file with FLOAT R, G, B channels.
+std::vector<char> encodeExr(const Film& film);
+/// Decodes OpenEXR bytes (R, G, B, or Y only as grey); throws InputError naming `path`.
+Film decodeExr(const std::vector<char>& bytes, const std::string& path);
+
+/// Encodes an 8-bit sRGB PNG of film · 2^exposureStops.
+std::vector<char> encodePng(const Film& film, float exposureStops);
+
+/// The sRGB OETF (IEC 61966-2-1), exact piecewise form, for linear v in [0, 1].
+float srgbEncode(float v);
+/// Linear value -> 8-bit sRGB code: clamp to [0, 1], encode, round to nearest.
+/// NaN maps to 0 so a broken pixel is visible as black, not undefined behaviour.
+unsigned char toSrgb8(float linear);
+
+}  // namespace rb::detail

@@ -1,0 +1,68 @@
+#include "rb/render/progress.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <unistd.h>
+
+namespace rb {
+
+bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+Progress::Progress(std::string unit, int64_t total, double seconds, bool enabled)
+    : m_unit(std::move(unit)), m_total(total), m_seconds(seconds), m_enabled(enabled),
+      m_start(std::chrono::steady_clock::now()), m_lastDraw(m_start) {}
+
+Progress::~Progress() {
+    if (m_drawn) std::fputc('\n', stderr);
+}
+
+double Progress::elapsedSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+}
+
+static std::string formatSeconds(double s) {
+    char buf[32];
+    if (s < 60) std::snprintf(buf, sizeof buf, "%.1fs", s);
+    else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
+    else std::snprintf(buf, sizeof buf, "%dh%02dm", int(s) / 3600, (int(s) / 60) % 60);
+    return buf;
+}
+
+std::string Progress::format(const std::string& unit, int64_t done, int64_t total, double elapsed,
+                             double timeLimit) {
+    double rate = elapsed > 0 ? double(done) / elapsed : 0.0;
+    // The ETA is whichever limit is reached first.
+    double eta = -1;
+    if (total > 0 && rate > 0) eta = double(total - done) / rate;
+    if (timeLimit > 0) eta = eta < 0 ? timeLimit - elapsed : std::min(eta, timeLimit - elapsed);
+    char buf[160];
+    if (total > 0)
+        std::snprintf(buf, sizeof buf, "%lld/%lld %s  %.1f %s/s", (long long)done, (long long)total,
+                      unit.c_str(), rate, unit.c_str());
+    else
+        std::snprintf(buf, sizeof buf, "%lld %s  %.1f %s/s", (long long)done, unit.c_str(), rate, unit.c_str());
+    std::string line = buf;
+    line += "  elapsed " + formatSeconds(elapsed);
+    if (eta >= 0) line += "  ETA " + formatSeconds(std::max(eta, 0.0));
+    return line;
+}
+
+void Progress::update(int64_t done) {
+    if (!m_enabled) return;
+    auto now = std::chrono::steady_clock::now();
+    if (m_drawn && now - m_lastDraw < std::chrono::milliseconds(100)) return;
+    m_lastDraw = now;
+    std::fprintf(stderr, "\r\033[K%s", format(m_unit, done, m_total, elapsedSeconds(), m_seconds).c_str());
+    std::fflush(stderr);
+    m_drawn = true;
+}
+
+void Progress::finish(int64_t done) {
+    if (!m_enabled) return;
+    m_drawn = true;
+    m_lastDraw = {};
+    std::fprintf(stderr, "\r\033[K%s", format(m_unit, done, m_total, elapsedSeconds(), 0).c_str());
+    std::fflush(stderr);
+}
+
+}  // namespace rb

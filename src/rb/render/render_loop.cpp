@@ -1,0 +1,40 @@
+#include "rb/render/render_loop.h"
+
+#include "rb/render/progress.h"
+
+#include <chrono>
+
+namespace rb {
+
+RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
+                           const std::function<void(const Film&, int64_t)>& checkpoint) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+
+    Progress progress(integrator.unitName(), settings.iterations, settings.timeSeconds,
+                      !settings.quiet && stderrIsTerminal());
+    double lastWrite = 0;
+    int64_t done = 0;
+    // At least one iteration, so a tiny --time still produces an image.
+    while (true) {
+        integrator.iterate(done);
+        ++done;
+        progress.update(done);
+        if (settings.iterations > 0 && done >= settings.iterations) break;
+        if (settings.timeSeconds > 0 && elapsed() >= settings.timeSeconds) break;
+        if (settings.iterations <= 0 && settings.timeSeconds <= 0) break;
+        if (checkpoint) {
+            bool byCount = settings.writeEveryIterations > 0 && done % settings.writeEveryIterations == 0;
+            bool byTime = settings.writeEverySeconds > 0 && elapsed() - lastWrite >= settings.writeEverySeconds;
+            if (byCount || byTime) {
+                checkpoint(integrator.image(), done);
+                lastWrite = elapsed();
+            }
+        }
+    }
+    progress.finish(done);
+    return {done, elapsed()};
+}
+
+}  // namespace rb

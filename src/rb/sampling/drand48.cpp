@@ -1,0 +1,20 @@
+#include "rb/sampling/sequences.h"
+
+#include <stdlib.h>  // erand48 (POSIX)
+
+namespace rb {
+
+Drand48Sequence::Drand48Sequence(uint64_t seed) {
+    // srand48(s) sets X_0 = s·2^16 + 0x330E; xsubi[0] holds the low 16 bits.
+    const uint32_t s = uint32_t(seed ^ (seed >> 32));
+    m_state = {0x330E, static_cast<unsigned short>(s & 0xFFFFu), static_cast<unsigned short>(s >> 16)};
+}
+
+double Drand48Sequence::next1D() { return erand48(m_state.data()); }
+
+Vec2 Drand48Sequence::next2D() {
+    const double u = next1D();
+    return {toUnitFloat(u), toUnitFloat(next1D())};
+}
+
+}  // namespace rb

@@ -1,0 +1,31 @@
+#include "rb/sampling/sequences.h"
+
+#include "rb/core/check.h"
+
+#include <algorithm>
+
+namespace rb {
+
+double radicalInverse(uint32_t base, uint64_t index) {
+    RB_CHECK(base >= 2);
+    // Mirror the digits as an integer, then scale once: exact for base 2, and
+    // one rounding for other bases (pbrt's RadicalInverse does the same).
+    const double invBase = 1.0 / double(base);
+    uint64_t reversed = 0;
+    double invBaseN = 1.0;
+    while (index > 0) {
+        const uint64_t next = index / base;
+        reversed = reversed * base + (index - next * base);
+        invBaseN *= invBase;
+        index = next;
+    }
+    return std::min(double(reversed) * invBaseN, 0x1.fffffffffffffp-1);
+}
+
+Vec2 HaltonSequence::next2D() {
+    // Bases 2 and 3, index from 1 [SK98 §6.1: "QMC iteration (Halton)"].
+    const uint64_t i = m_index++;
+    return {toUnitFloat(radicalInverse(2, i)), toUnitFloat(radicalInverse(3, i))};
+}
+
+}  // namespace rb

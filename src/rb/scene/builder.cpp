@@ -1,0 +1,87 @@
+#include "rb/scene/builder.h"
+
+#include "rb/bsdf/materials.h"
+#include "rb/core/check.h"
+#include "rb/core/math.h"
+#include "rb/scene/tessellate.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rb {
+
+// About 5 GB of patches; far beyond what any method here can iterate on.
+static constexpr size_t kMaxPatches = size_t(50) * 1000 * 1000;
+
+std::shared_ptr<const Bsdf> makeBsdf(const MaterialDesc& m) {
+    switch (m.type) {
+    case MaterialType::Lambert: return makeLambert(m.reflectance);
+    case MaterialType::Phong: return makePhong(m.kd, m.ks, m.exponent);
+    case MaterialType::Conductor: return makeRoughConductor(m.eta, m.k, m.roughness);
+    case MaterialType::Dielectric: return makeRoughDielectric(m.ior, m.roughness, m.tint);
+    }
+    RB_CHECK(false);
+    return nullptr;
+}
+
+CameraDesc framingCamera(const Bounds3& bounds) {
+    CameraDesc c;
+    c.vfovDegrees = 40.0f;
+    const Vec3 centre = bounds.center();
+    const float r = std::max(bounds.boundingRadius(), 1e-6f);
+    // The bounding sphere touches the frustum when distance = r / sin(vfov/2).
+    const float dist = r / std::sin(0.5f * c.vfovDegrees * kPi / 180.0f);
+    c.position = centre + Vec3(0, 0, dist);
+    c.lookAt = centre;
+    c.up = Vec3(0, 1, 0);
+    c.width = c.height = 256;
+    return c;
+}
+
+std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& options) {
+    const std::vector<InputTriangle> tris = triangulate(desc);
+    const FileLoc where{desc.source.empty() ? desc.name : desc.source};
+    if (tris.empty()) throw InputError(where, "scene is empty: no (non-degenerate) triangles");
+
+    float maxEdge = options.maxPatchEdge > 0 ? options.maxPatchEdge : 0.0f;
+    int target = options.targetPatches;
+    if (target <= 0 && !(maxEdge > 0)) target = desc.render.patches;
+    if (target > 0) {
+        const float e = maxEdgeForTarget(tris, size_t(target));
+        if (e > 0) maxEdge = maxEdge > 0 ? std::min(maxEdge, e) : e;
+    }
+    // Guard against a typo such as --max-edge 0.0001 exhausting memory.
+    const size_t count = countPatches(tris, maxEdge);
+    if (count > kMaxPatches)
+        throw InputError(where, "subdivision would make " + std::to_string(count) + " patches (limit " +
+                                    std::to_string(kMaxPatches) + "); use a larger maximum patch edge");
+    std::vector<Patch> patches = subdivide(tris, maxEdge);
+    if (patches.empty()) throw InputError(where, "scene is empty: no patches");
+
+    std::vector<Material> materials;
+    materials.reserve(desc.materials.size());
+    for (const MaterialDesc& m : desc.materials) materials.push_back(Material{m.name, makeBsdf(m), m.emission});
+
+    std::vector<SceneObject> objects;
+    for (const MeshDesc& m : desc.meshes) objects.push_back(SceneObject{m.name});
+
+    CameraDesc cam;
+    if (desc.camera) {
+        cam = *desc.camera;
+    } else {
+        Bounds3 b;
+        for (const InputTriangle& t : tris)
+            for (const Vec3& p : t.p) b.extend(p);
+        cam = framingCamera(b);
+    }
+    if (options.width > 0) cam.width = options.width;
+    if (options.height > 0) cam.height = options.height;
+
+    auto scene = std::make_unique<Scene>(desc.name, Camera(cam), std::move(materials), std::move(objects),
+                                         std::move(patches), desc.environment);
+    scene->setInputTriangles(tris.size());
+    scene->setRenderHints(desc.render);
+    return scene;
+}
+
+}  // namespace rb

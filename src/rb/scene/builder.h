@@ -1,0 +1,25 @@
+#pragma once
+// SceneDesc -> Scene: tessellation, BSDF construction, camera, ray caster.
+
+#include "rb/scene/loader.h"
+#include "rb/scene/scene_desc.h"
+
+#include <memory>
+
+namespace rb {
+
+/// Builds the scene. Subdivision: options.maxPatchEdge and options.targetPatches
+/// (the finer of the two when both are set); when neither is set, the scene's
+/// own render.patches target. Resolution: options.width/height override the
+/// camera's. Throws InputError when no patch is left (empty scene).
+std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& options);
+
+/// BSDF for a validated material description.
+std::shared_ptr<const Bsdf> makeBsdf(const MaterialDesc& m);
+
+/// The default view of a scene without a camera: from the +z side, looking
+/// down -z at the centre of `bounds`, far enough that the bounding sphere fits
+/// the 40° vertical field of view; 256x256.
+CameraDesc framingCamera(const Bounds3& bounds);
+
+}  // namespace rb

@@ -1,0 +1,337 @@
+#include "rb/scene/json_scene.h"
+
+#include "rb/bsdf/materials.h"
+#include "rb/scene/bpt_reader.h"
+#include "rb/scene/json_reader.h"
+#include "rb/scene/obj_import.h"
+#include "rb/scene/ply_import.h"
+#include "rb/scene/shapes.h"
+#include "rb/scene/text_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+
+namespace fs = std::filesystem;
+
+namespace rb {
+
+namespace {
+
+std::string joinNames(const std::vector<std::string>& names) {
+    std::string s;
+    for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+CameraDesc parseCamera(JsonObject o) {
+    CameraDesc c;
+    c.position = o.vec3("position", std::nullopt);
+    c.lookAt = o.vec3("look_at", std::nullopt);
+    c.up = o.vec3("up", Vec3(0, 1, 0));
+    c.vfovDegrees = o.number("vfov", 40.0f, {0, 180, true, true});
+    if (const nlohmann::json* r = o.get("resolution")) {
+        if (!r->is_array() || r->size() != 2) o.fail("resolution", "expected [width, height], got " + describeJson(*r));
+        int wh[2];
+        for (int i = 0; i < 2; ++i) {
+            const std::string ptr = o.pointerOf("resolution") + "/" + std::to_string(i);
+            const double x = checkedNumber(o.doc(), ptr, (*r)[size_t(i)], {1, 16384});
+            if (x != std::floor(x)) o.doc().fail(ptr, describeJson((*r)[size_t(i)]) + " is not an integer");
+            wh[i] = int(x);
+        }
+        c.width = wh[0];
+        c.height = wh[1];
+    }
+    o.finish();
+    const Vec3 f = c.lookAt - c.position;
+    if (!(length(f) > 0)) o.fail("look_at", "look_at equals position");
+    if (!(length(cross(f, c.up)) > 1e-6f * length(f) * length(c.up)))
+        o.fail("up", "up is zero or parallel to the viewing direction");
+    return c;
+}
+
+// ---- materials: one parser per type, in one table [STYLE §5].
+using MaterialParser = std::function<void(JsonObject&, MaterialDesc&)>;
+
+void parseLambert(JsonObject& o, MaterialDesc& m) { m.reflectance = o.color("reflectance", Rgb(0.5f), 1.0f); }
+
+void parsePhong(JsonObject& o, MaterialDesc& m) {
+    m.kd = o.color("kd", Rgb(0.5f), 1.0f);
+    m.ks = o.color("ks", Rgb(0.0f), 1.0f);
+    m.exponent = o.number("exponent", 10.0f, NumRange::nonNegative());
+    // Energy conservation of the normalized Phong lobe needs kd + ks <= 1 [materials.h].
+    for (int c = 0; c < 3; ++c) {
+        const float s = m.kd[c] + m.ks[c];
+        if (s > 1) o.fail("ks", "kd + ks = " + std::to_string(s) + " is above 1 in channel " + "rgb"[c] +
+                                     " (energy conservation)");
+    }
+}
+
+void parseConductor(JsonObject& o, MaterialDesc& m) {
+    const bool hasPreset = o.has("preset");
+    if (hasPreset && (o.has("eta") || o.has("k"))) o.fail("preset", "give either preset or eta and k, not both");
+    if (hasPreset) {
+        m.preset = o.string("preset", std::nullopt);
+        const std::optional<ConductorPreset> p = conductorPreset(m.preset);
+        if (!p) o.fail("preset", "unknown conductor preset \"" + m.preset + "\" (valid: " + joinNames(conductorPresetNames()) + ")");
+        m.eta = p->eta;
+        m.k = p->k;
+    } else {
+        m.eta = o.color("eta", std::nullopt);
+        m.k = o.color("k", std::nullopt);
+        o.get("preset");   // listed among the valid keys
+        for (int c = 0; c < 3; ++c)
+            if (!(m.eta[c] > 0)) o.fail("eta", "eta must be positive in every channel");
+    }
+    m.roughness = o.number("roughness", 0.1f, {0, 1, true, false});
+}
+
+void parseDielectric(JsonObject& o, MaterialDesc& m) {
+    m.ior = o.number("ior", 1.5f, NumRange::positive());
+    // An index-matched interface is invisible; the BSDF's half-vector is undefined there.
+    if (std::fabs(m.ior - 1.0f) <= 1e-4f) o.fail("ior", std::to_string(m.ior) + " is too close to 1 (the surface would be invisible)");
+    m.roughness = o.number("roughness", 0.1f, {0, 1, true, false});
+    m.tint = o.color("tint", Rgb(1.0f), 1.0f);
+}
+
+const std::vector<std::pair<std::string, std::pair<MaterialType, MaterialParser>>>& materialTable() {
+    static const std::vector<std::pair<std::string, std::pair<MaterialType, MaterialParser>>> t = {
+        {"lambert", {MaterialType::Lambert, parseLambert}},
+        {"phong", {MaterialType::Phong, parsePhong}},
+        {"conductor", {MaterialType::Conductor, parseConductor}},
+        {"dielectric", {MaterialType::Dielectric, parseDielectric}},
+    };
+    return t;
+}
+
+MaterialDesc parseMaterial(JsonObject o) {
+    MaterialDesc m;
+    m.name = o.string("name", std::nullopt);
+    if (m.name.empty()) o.fail("name", "material name is empty");
+    m.loc = o.doc().loc(o.pointer());
+    const std::string type = o.string("type", std::nullopt);
+    const auto& table = materialTable();
+    auto it = std::find_if(table.begin(), table.end(), [&](const auto& e) { return e.first == type; });
+    if (it == table.end()) {
+        std::vector<std::string> names;
+        for (const auto& e : table) names.push_back(e.first);
+        o.fail("type", "unknown material type \"" + type + "\" (valid: " + joinNames(names) + ")");
+    }
+    m.type = it->second.first;
+    it->second.second(o, m);
+    m.emission = o.color("emission", Rgb(0.0f));
+    o.finish();
+    return m;
+}
+
+Transform parseTransform(JsonObject o) {
+    const Vec3 t = o.vec3("translate", Vec3());
+    Vec3 axis(0, 0, 1);
+    float degrees = 0;
+    if (o.get("rotate")) {
+        JsonObject r = o.object("rotate");
+        axis = r.vec3("axis", std::nullopt);
+        degrees = r.number("angle", std::nullopt);
+        r.finish();
+        if (!(length(axis) > 0)) r.fail("axis", "rotation axis is zero");
+    }
+    Vec3 s(1, 1, 1);
+    if (const nlohmann::json* v = o.get("scale")) {
+        const std::string ptr = o.pointerOf("scale");
+        // Zero would flatten the object; negative would mirror it and flip its
+        // faces' orientation, which emitters depend on.
+        if (v->is_array()) s = o.vec3("scale", std::nullopt);
+        else s = Vec3(1, 1, 1) * float(checkedNumber(o.doc(), ptr, *v, NumRange::positive()));
+        for (int i = 0; i < 3; ++i)
+            if (!(s[i] > 0)) {
+                const std::string at = v->is_array() ? ptr + "/" + std::to_string(i) : ptr;
+                o.doc().fail(at, describeJson(v->is_array() ? (*v)[size_t(i)] : *v) + " must be positive");
+            }
+    }
+    o.finish();
+    return Transform(t, axis, degrees, s);
+}
+
+class ObjectParser {
+public:
+    ObjectParser(const JsonDoc& doc, SceneDesc& desc) : m_doc(doc), m_desc(desc) {}
+
+    void parse(JsonObject o) {
+        const std::string type = o.string("type", std::nullopt);
+        static const std::vector<std::string> kTypes = {"mesh", "quad", "box", "sphere"};
+        if (std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end())
+            o.fail("type", "unknown object type \"" + type + "\" (valid: " + joinNames(kTypes) + ")");
+        Transform xf;
+        if (o.get("transform")) xf = parseTransform(o.object("transform"));
+        const std::string name = o.string("name", "");
+        if (type == "mesh") {
+            parseMesh(o, xf, name);
+            return;
+        }
+        const uint32_t mat = material(o, true).value();
+        MeshDesc mesh;
+        if (type == "quad") {
+            mesh = makeQuad(mat);
+        } else if (type == "box") {
+            mesh = makeBox(mat, o.boolean("inward", false));
+        } else {
+            const bool inward = o.boolean("inward", false), smooth = o.boolean("smooth", true);
+            const std::string tess = o.string("tessellation", "icosphere");
+            if (tess == "icosphere") {
+                mesh = makeIcosphere(mat, int(o.integer("level", 3, 0, 6)), inward, smooth);
+            } else if (tess == "uv") {
+                const int seg = int(o.integer("segments", 32, 3, 4096)), rings = int(o.integer("rings", 16, 2, 4096));
+                mesh = makeUvSphere(mat, seg, rings, inward, smooth);
+            } else {
+                o.fail("tessellation", "unknown sphere tessellation \"" + tess + "\" (valid: icosphere, uv)");
+            }
+        }
+        o.finish();
+        if (!name.empty()) mesh.name = name;
+        xf.apply(mesh);
+        m_desc.meshes.push_back(std::move(mesh));
+    }
+
+private:
+    std::optional<uint32_t> material(JsonObject& o, bool required) {
+        const nlohmann::json* v = o.get("material");
+        if (!v) {
+            if (required) o.fail("material", "missing required key \"material\"");
+            return std::nullopt;
+        }
+        return lookup(o, "material", o.string("material", std::nullopt));
+    }
+
+    uint32_t lookup(JsonObject& o, const std::string& key, const std::string& name) {
+        if (auto m = m_desc.findMaterial(name)) return *m;
+        std::vector<std::string> names;
+        for (const MaterialDesc& m : m_desc.materials) names.push_back(m.name);
+        o.fail(key, "unknown material \"" + name + "\" (defined: " + (names.empty() ? "none" : joinNames(names)) + ")");
+    }
+
+    void parseMesh(JsonObject& o, const Transform& xf, const std::string& name) {
+        const std::string file = o.string("file", std::nullopt);
+        const fs::path resolved = (fs::path(m_doc.path()).parent_path() / file).lexically_normal();
+        std::string ext = resolved.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        if (ext != ".obj" && ext != ".ply" && ext != ".bpt")
+            o.fail("file", "mesh file \"" + file + "\" is not .obj, .ply or .bpt");
+        std::optional<std::string> text = readWholeFile(resolved.string());
+        if (!text) o.fail("file", "mesh file not found: " + file + " (looked for " + resolved.string() + ")");
+        const std::optional<uint32_t> mat = material(o, ext != ".obj");
+        const int steps = ext == ".bpt" ? int(o.integer("steps", 8, 1, 256)) : 0;
+        const bool flip = ext == ".bpt" && o.boolean("flip", false);
+        const bool smooth = ext != ".bpt" && o.boolean("smooth", false);
+        const FileLoc ref = m_doc.loc(o.pointerOf("file"));
+        try {
+            if (ext == ".bpt") {
+                o.finish();
+                MeshDesc mesh = parseBpt(resolved.string(), *text, *mat, steps,
+                                         name.empty() ? resolved.stem().string() : name, flip);
+                xf.apply(mesh);
+                m_desc.meshes.push_back(std::move(mesh));
+                return;
+            }
+            if (ext == ".ply") {
+                o.finish();
+                MeshDesc mesh = plyToMesh(parsePly(resolved.string(), *text), *mat,
+                                          name.empty() ? resolved.stem().string() : name);
+                if (smooth) computeSmoothNormals(mesh);
+                xf.apply(mesh);
+                m_desc.meshes.push_back(std::move(mesh));
+                return;
+            }
+            ObjImportOptions opt;
+            opt.material = mat;
+            opt.transform = xf;
+            std::map<std::string, std::string> perObject;   // OBJ object -> JSON pointer of its entry
+            if (o.get("object_materials")) {
+                if (mat) o.fail("object_materials", "give either material or object_materials, not both");
+                JsonObject om = o.object("object_materials");
+                for (const auto& [objName, value] : o.require("object_materials").items()) {
+                    const std::string ptr = om.pointerOf(objName);
+                    if (!value.is_string()) m_doc.fail(ptr, "expected a material name, got " + describeJson(value));
+                    om.get(objName);
+                    opt.objectMaterials[objName] = lookup(om, objName, value.get<std::string>());
+                    perObject[objName] = ptr;
+                }
+            }
+            o.finish();
+            const fs::path dir = resolved.parent_path();
+            auto mtl = [&](const std::string& mtlName) -> std::optional<TextSource> {
+                const std::string p = (dir / mtlName).lexically_normal().string();
+                std::optional<std::string> t = readWholeFile(p);
+                if (!t) return std::nullopt;
+                return TextSource{p, std::move(*t)};
+            };
+            const ObjImportResult r = importObj(TextSource{resolved.string(), std::move(*text)}, mtl, opt, m_desc);
+            if (smooth)
+                for (size_t i = m_desc.meshes.size() - r.meshesAdded; i < m_desc.meshes.size(); ++i)
+                    computeSmoothNormals(m_desc.meshes[i]);
+            for (const auto& [objName, ptr] : perObject)
+                if (std::find(r.objectNames.begin(), r.objectNames.end(), objName) == r.objectNames.end())
+                    m_doc.fail(ptr, "the OBJ has no object \"" + objName + "\" (objects: " + joinNames(r.objectNames) + ")",
+                               /*atKey=*/true);
+            if (!name.empty() && r.meshesAdded == 1) m_desc.meshes.back().name = name;
+        } catch (const InputError& e) {
+            if (e.loc().file == m_doc.path()) throw;
+            // Errors inside the mesh file keep its location; say which scene line loaded it.
+            throw InputError(e.loc(), e.message() + " (mesh referenced at " + ref.str() + ")");
+        }
+    }
+
+    const JsonDoc& m_doc;
+    SceneDesc& m_desc;
+};
+
+SceneRenderHints parseRender(JsonObject o) {
+    SceneRenderHints h;
+    h.method = o.string("method", "");
+    h.iterations = o.integer("iterations", 0, 0, int64_t(1) << 50);
+    h.patches = int(o.integer("patches", 0, 0, int64_t(1) << 30));
+    if (o.has("seed")) h.seed = uint64_t(o.integer("seed", std::nullopt, 0, int64_t(1) << 53));
+    else o.get("seed");
+    o.finish();
+    return h;
+}
+
+}  // namespace
+
+SceneDesc parseJsonScene(const std::string& path, const std::string& text) {
+    const JsonDoc doc(path, text);
+    JsonObject root(doc, doc.root(), "");
+    SceneDesc d;
+    d.name = fs::path(path).stem().string();
+    d.source = path;
+    root.string("description", "");
+    if (!root.has("camera")) doc.fail("", "missing required key \"camera\" (a JSON scene needs a camera)");
+    d.camera = parseCamera(root.object("camera"));
+    if (const nlohmann::json* mats = root.get("materials")) {
+        if (!mats->is_array()) root.fail("materials", "expected an array of materials, got " + describeJson(*mats));
+        for (size_t i = 0; i < mats->size(); ++i) {
+            const std::string ptr = root.pointerOf("materials") + "/" + std::to_string(i);
+            MaterialDesc m = parseMaterial(JsonObject(doc, (*mats)[i], ptr));
+            if (d.findMaterial(m.name)) doc.fail(ptr + "/name", "material \"" + m.name + "\" is defined twice");
+            d.materials.push_back(std::move(m));
+        }
+    }
+    const nlohmann::json& objs = root.require("objects");
+    if (!objs.is_array()) root.fail("objects", "expected an array of objects, got " + describeJson(objs));
+    if (objs.empty()) root.fail("objects", "scene is empty: no objects");
+    ObjectParser objects(doc, d);
+    for (size_t i = 0; i < objs.size(); ++i)
+        objects.parse(JsonObject(doc, objs[i], root.pointerOf("objects") + "/" + std::to_string(i)));
+    d.environment = root.color("environment", Rgb(0.0f));
+    if (root.get("render")) d.render = parseRender(root.object("render"));
+    root.finish();
+    return d;
+}
+
+CameraDesc parseCameraFile(const std::string& path, const std::string& text) {
+    const JsonDoc doc(path, text);
+    return parseCamera(JsonObject(doc, doc.root(), ""));
+}
+
+}  // namespace rb

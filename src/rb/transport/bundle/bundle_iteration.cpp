@@ -1,0 +1,115 @@
+#include "rb/transport/bundle/bundle_iteration.h"
+
+#include "rb/core/check.h"
+#include "rb/sampling/warp.h"
+#include "rb/transport/bundle/reflection.h"
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+
+namespace rb {
+
+namespace {
+
+/// Own stream for the raster rotation and shift, so that the direction sequence
+/// is the only thing a sequence experiment changes (DESIGN §4).
+constexpr uint64_t kRasterStream = 0xb0d1e5ull;
+
+std::vector<BundleMaterial> bundleMaterials(const Scene& scene) {
+    std::vector<BundleMaterial> out;
+    for (const Material& m : scene.materials()) {
+        BundleMaterial b;
+        b.bsdf = m.bsdf.get();
+        RB_CHECK(b.bsdf != nullptr);
+        b.emission = m.emission;
+        b.diffuse = b.bsdf->isDiffuse();
+        if (b.diffuse) b.diffuseF = b.bsdf->eval({0, 0, 1}, {0, 0, 1});
+        out.push_back(b);
+    }
+    return out;
+}
+
+PatchGeometry sceneGeometry(const Scene& scene) {
+    PatchGeometry g = PatchGeometry::build(scene.patches());
+    g.materials = bundleMaterials(scene);
+    return g;
+}
+
+}  // namespace
+
+BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& settings, const BundleOptions& options,
+                                 std::unique_ptr<PointSequence> directions)
+    : m_scene(scene),
+      m_options(options),
+      m_weight(transferWeight(options.twoWay)),
+      m_mapResolution(options.mapResolution > 0 ? options.mapResolution
+                                                : defaultMapResolution(scene.patches().size())),
+      m_geometry(sceneGeometry(scene)),
+      m_directions(directions ? std::move(directions) : std::make_unique<PcgSequence>(settings.seed)),
+      m_rasterRng(settings.seed, kRasterStream),
+      m_engine(options.engine == BundleOptions::Engine::Exact ? makeExactEngine() : makePainterEngine()),
+      m_eye(scene, m_geometry, options, settings.seed) {
+    const size_t n = m_geometry.size();
+    m_L.resize(n);
+    m_I.resize(n);
+    m_sums.assign(3 * size_t(m_eye.width()) * size_t(m_eye.height()), 0.0);
+    // L_0 = Le, known along the first pair ±d_1 only.
+    m_d = uniformSphere(m_directions->next2D());
+    PatchIncoming none;
+    none.resize(n);
+    reflect(m_geometry, none, m_d, m_d, m_weight, m_options.twoWay, m_L);
+}
+
+MapFrame BundleIteration::nextMapFrame() {
+    float angle = kTwoPi * m_rasterRng.next1D();
+    Vec2 jitter = m_rasterRng.next2D();
+    return makeMapFrame(m_d, m_geometry.center, m_geometry.radius, m_mapResolution, angle, jitter);
+}
+
+void BundleIteration::step(bool estimateImage) {
+    using Clock = std::chrono::steady_clock;
+    // 1–2. Visibility map and transfer along ±d.
+    MapFrame map = nextMapFrame();
+    TransferJob job{m_geometry, map, m_L, m_scene.environment(), m_options.twoWay};
+    m_engine->transfer(job, m_I, m_times);
+
+    // 4. Image estimate from I, before I is reflected away.
+    if (estimateImage) {
+        auto t0 = Clock::now();
+        m_eye.accumulate(m_I, m_d, m_weight, m_options.twoWay, m_estimates, m_sums);
+        ++m_estimates;
+        m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+
+    // 3. Next direction, then reflect into it.
+    auto t1 = Clock::now();
+    Vec3 next = uniformSphere(m_directions->next2D());
+    reflect(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, m_L);
+    m_d = next;
+    m_times.reflection += std::chrono::duration<double>(Clock::now() - t1).count();
+    ++m_iterations;
+}
+
+Film BundleIteration::image() const {
+    Film film(m_eye.width(), m_eye.height());
+    if (m_estimates == 0) return film;
+    const double inv = 1.0 / double(m_estimates);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, film.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t p = r.begin(); p != r.end(); ++p)
+            film[p] = Rgb(float(m_sums[3 * p] * inv), float(m_sums[3 * p + 1] * inv), float(m_sums[3 * p + 2] * inv));
+    }, tbb::simple_partitioner());
+    return film;
+}
+
+double BundleIteration::bytesPerPatch() const {
+    size_t n = m_geometry.size();
+    if (n == 0) return 0;
+    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity()) *
+                   sizeof(Rgb);
+    bytes += m_geometry.frames.capacity() * sizeof(Frame) + m_geometry.invArea.capacity() * sizeof(float) +
+             m_geometry.material.capacity() * sizeof(uint32_t);
+    return double(bytes) / double(n);
+}
+
+}  // namespace rb

@@ -1,0 +1,77 @@
+#pragma once
+// One chain of ray-bundle stochastic iteration (DESIGN §3), with its state and
+// per-phase timing. The Integrator (bundle_integrator.cpp) is a thin wrapper;
+// tests and benchmarks use this class directly.
+
+#include "rb/sampling/rng.h"
+#include "rb/transport/bundle/bundle.h"
+#include "rb/transport/bundle/eye_estimate.h"
+#include "rb/transport/bundle/patch_state.h"
+#include "rb/transport/bundle/visibility_engine.h"
+
+#include <memory>
+#include <vector>
+
+namespace rb {
+
+class BundleIteration {
+public:
+    /// Draws the first direction d_1 and sets L(±d_1) = Le(±d_1).
+    BundleIteration(const Scene& scene, const RenderSettings& settings, const BundleOptions& options,
+                    std::unique_ptr<PointSequence> directions = nullptr);
+
+    /// One iteration along the current d: transfer L(±d) into I(±d); if
+    /// `estimateImage`, add the image estimate from I to the running sum; draw
+    /// d' and reflect I into L(±d'). [SK98 §5, the algorithm box]
+    void step(bool estimateImage);
+
+    /// The average of the image estimates so far (black before the first).
+    Film image() const;
+    int64_t estimates() const { return m_estimates; }
+    /// Sum of the image estimates so far (r, g, b per pixel, row-major).
+    const std::vector<double>& imageSums() const { return m_sums; }
+    int imageWidth() const { return m_eye.width(); }
+    int imageHeight() const { return m_eye.height(); }
+    int64_t iterations() const { return m_iterations; }
+
+    Vec3 direction() const { return m_d; }
+    const PatchRadiance& radiance() const { return m_L; }
+    const PatchIncoming& incoming() const { return m_I; }
+    const PatchGeometry& geometry() const { return m_geometry; }
+    const BundleOptions& options() const { return m_options; }
+    int mapResolution() const { return m_mapResolution; }
+
+    const PhaseTimes& times() const { return m_times; }
+    void resetTimes() { m_times = {}; }
+    /// Memory that grows with the patch count, per patch: the iteration state
+    /// (L and I for ±d: 48 B) plus the static data the iteration reads.
+    double bytesPerPatch() const;
+    /// Bytes of the iteration state alone (L(±d), I(±d)), per patch.
+    static constexpr size_t kStateBytesPerPatch = 4 * sizeof(Rgb);
+    /// Fragment lists / id buffer, which scale with the map, not the patches.
+    size_t engineScratchBytes() const { return m_engine->scratchBytes(); }
+    size_t imageBytes() const { return m_eye.bytes() + m_sums.capacity() * sizeof(double); }
+
+private:
+    MapFrame nextMapFrame();
+
+    const Scene& m_scene;
+    BundleOptions m_options;
+    float m_weight;
+    int m_mapResolution;
+    PatchGeometry m_geometry;
+    std::unique_ptr<PointSequence> m_directions;
+    Rng m_rasterRng;
+    std::unique_ptr<VisibilityEngine> m_engine;
+    EyeEstimator m_eye;
+
+    Vec3 m_d;
+    PatchRadiance m_L;
+    PatchIncoming m_I;
+    std::vector<double> m_sums;
+    int64_t m_estimates = 0;
+    int64_t m_iterations = 0;
+    PhaseTimes m_times;
+};
+
+}  // namespace rb

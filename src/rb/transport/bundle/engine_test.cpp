@@ -1,0 +1,123 @@
+// Exact vs painter's engine on hand-built patch sets (DESIGN §3.2).
+
+#include "rb/core/math.h"
+#include "rb/geometry/patch.h"
+#include "rb/sampling/rng.h"
+#include "rb/transport/bundle/visibility_engine.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace rb {
+namespace {
+
+struct PatchSet {
+    std::vector<Patch> patches;
+    PatchGeometry geometry;
+    PatchRadiance radiance;
+};
+
+/// An axis-aligned square at height z, facing up or down, as two patches.
+void addSquare(std::vector<Patch>& out, float x0, float y0, float size, float z, bool up) {
+    Vec3 a(x0, y0, z), b(x0 + size, y0, z), c(x0 + size, y0 + size, z), d(x0, y0 + size, z);
+    if (up) {
+        out.push_back(makeFlatPatch(a, b, c, 0, 0));
+        out.push_back(makeFlatPatch(a, c, d, 0, 0));
+    } else {
+        out.push_back(makeFlatPatch(a, c, b, 0, 0));
+        out.push_back(makeFlatPatch(a, d, c, 0, 0));
+    }
+}
+
+void finish(PatchSet& s) {
+    s.geometry = PatchGeometry::build(s.patches);
+    s.radiance.resize(s.patches.size());
+    for (size_t i = 0; i < s.patches.size(); ++i) {
+        // Distinct radiance per patch and side, so that any swapped pair shows.
+        s.radiance.plus[i] = Rgb(1.0f + float(i), 0.5f * float(i), 0.1f);
+        s.radiance.minus[i] = Rgb(0.3f, 2.0f + float(i), 0.25f * float(i));
+    }
+}
+
+PatchIncoming run(VisibilityEngine& engine, const PatchSet& s, const MapFrame& map, Rgb env, bool twoWay) {
+    PatchIncoming in;
+    PhaseTimes t;
+    engine.transfer({s.geometry, map, s.radiance, env, twoWay}, in, t);
+    return in;
+}
+
+TEST(Engines, ExactAndPainterAgreeWhenCentroidOrderIsDepthOrder) {
+    // Small parallel squares in layers with partial overlaps: for any d with
+    // d.z > 0 that is not too oblique, the centroid order along d equals the
+    // depth order on every line (the layers are far apart compared to the
+    // squares' extent times the tilt).
+    PatchSet s;
+    for (int layer = 0; layer < 4; ++layer)
+        for (int k = 0; k < 3; ++k)
+            addSquare(s.patches, -0.9f + 0.55f * float(k) + 0.13f * float(layer), -0.5f + 0.2f * float(layer % 2),
+                      0.5f, 2.0f * float(layer) - 3.0f, layer % 2 == 0);
+    finish(s);
+    auto exact = makeExactEngine();
+    auto painter = makePainterEngine();
+    Rng rng(11, 2);
+    for (int r = 0; r < 8; ++r) {
+        Vec3 d = normalize(Vec3(0.2f * (rng.next1D() - 0.5f), 0.2f * (rng.next1D() - 0.5f), 1.0f));
+        if (r % 2) d = -d;
+        MapFrame map = makeMapFrame(d, s.geometry.center, s.geometry.radius, 200, kTwoPi * rng.next1D(), rng.next2D());
+        for (bool twoWay : {true, false}) {
+            PatchIncoming a = run(*exact, s, map, Rgb(0.7f), twoWay);
+            PatchIncoming b = run(*painter, s, map, Rgb(0.7f), twoWay);
+            for (size_t i = 0; i < s.patches.size(); ++i)
+                for (int c = 0; c < 3; ++c) {
+                    // Same pixels, same pairs; only the summation order differs.
+                    EXPECT_NEAR(a.minus[i][c], b.minus[i][c], 1e-5f * (1 + std::fabs(a.minus[i][c])));
+                    EXPECT_NEAR(a.plus[i][c], b.plus[i][c], 1e-5f * (1 + std::fabs(a.plus[i][c])));
+                }
+        }
+    }
+}
+
+TEST(Engines, PainterMisordersTiltedPatchesThatOverlapInDepth) {
+    // Along d = +z: patch A is a large triangle tilted steeply (depth 0 … 8,
+    // centroid depth 8/3); patch B is a small horizontal triangle at depth 2
+    // above the part of A whose depth is below 1. Every line through B hits A
+    // first (depth < 1), then B: A lights B. But B's centroid (2) is nearer
+    // than A's (2.67), so the painter draws B first and has B light A.
+    PatchSet s;
+    s.patches.push_back(makeFlatPatch({-1, -1, 0}, {1, -1, 0}, {0, 1, 8}, 0, 0));        // A
+    s.patches.push_back(makeFlatPatch({-0.2f, -0.9f, 2}, {0.2f, -0.9f, 2}, {0, -0.8f, 2}, 0, 0));  // B
+    finish(s);
+    s.radiance.plus = {Rgb(1, 0, 0), Rgb(0, 1, 0)};   // A red, B green along +d
+    s.radiance.minus = {Rgb(0, 0, 1), Rgb(0, 0, 0)};  // A blue along -d, B dark
+    auto exact = makeExactEngine();
+    auto painter = makePainterEngine();
+    // Average over random rasters: the estimate of I_B(-d) = A(B,A,-d)/A_B · L_A(+d)
+    // = 1 · red (A covers all of B's projection; B faces d).
+    Rng rng(5, 9);
+    const int rasters = 64;
+    double sum = 0, sum2 = 0;
+    for (int r = 0; r < rasters; ++r) {
+        MapFrame map = makeMapFrame({0, 0, 1}, s.geometry.center, s.geometry.radius, 256, kTwoPi * rng.next1D(),
+                                    rng.next2D());
+        PatchIncoming e = run(*exact, s, map, Rgb(), true);
+        PatchIncoming p = run(*painter, s, map, Rgb(), true);
+        // Exact: B receives A's red from -d, A receives B's darkness from +d.
+        EXPECT_GT(e.minus[1].r, 0.0f);
+        EXPECT_EQ(e.minus[0].g, 0.0f);
+        // Painter: the pair is reversed — A is lit by B's green, B sees nothing behind it.
+        EXPECT_GT(p.minus[0].g, 0.0f);
+        EXPECT_EQ(p.minus[1].r, 0.0f);
+        EXPECT_GT(p.plus[1].b, 0.0f);  // B receives A's -d light, which in truth goes elsewhere
+        sum += double(e.minus[1].r);
+        sum2 += double(e.minus[1].r) * double(e.minus[1].r);
+    }
+    double mean = sum / rasters;
+    double se = std::sqrt(std::max(0.0, sum2 / rasters - mean * mean) / (rasters - 1));
+    // k = 4.5 standard errors of the mean over independent rasters.
+    EXPECT_NEAR(mean, 1.0, 4.5 * se + 1e-6);
+}
+
+}  // namespace
+}  // namespace rb

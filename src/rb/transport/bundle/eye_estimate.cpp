@@ -1,0 +1,166 @@
+#include "rb/transport/bundle/eye_estimate.h"
+
+#include "rb/core/check.h"
+#include "rb/transport/bundle/visibility_engine.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <tuple>
+
+namespace rb {
+
+namespace {
+constexpr int kRowsPerTask = 4;
+/// Adjacent patches are averaged at a shared vertex only when they belong to
+/// the same object and material and their normals differ by less than ~45°, so
+/// that smoothing does not blur across creases (box corners) or materials.
+constexpr float kSmoothCos = 0.7f;
+}  // namespace
+
+EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options,
+                           uint64_t seed)
+    : m_scene(scene), m_geometry(geometry), m_options(options),
+      m_items(ItemBuffer::build(scene, std::max(1, options.eyeSamplesPerPixel), seed)) {
+    int S = m_items.samplesPerPixel;
+    m_samplesPerIteration = options.eyeSamplesPerIteration <= 0 ? S : std::min(S, options.eyeSamplesPerIteration);
+    if (options.eye == BundleOptions::EyeEstimate::PerPatch) buildCornerNeighbours();
+}
+
+size_t EyeEstimator::bytes() const {
+    return m_items.samples.capacity() * sizeof(ItemSample) +
+           (m_patchEye.capacity() + m_cornerEye.capacity()) * sizeof(Rgb) +
+           (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t);
+}
+
+Rgb EyeEstimator::phong(const ItemSample& s, const PatchIncoming& incoming, Vec3 d, float weight,
+                        bool twoWay) const {
+    if (s.patch == kNoPatch) return m_scene.environment();
+    const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
+    // Emission is one-sided about the geometric normal.
+    Rgb P;
+    if (!m.emission.isBlack() && dot(s.toEye, m_geometry.frames[s.patch].n) > 0) P = m.emission;
+    if (m.diffuse) {
+        // Lambert: f is constant on the eye's side of the shading frame, so only
+        // the side of ±d matters — one dot product instead of a frame.
+        float cosD = dot(s.normal, d);
+        if (cosD * s.cosEye < 0) P += (weight * m.diffuseF) * incoming.minus[s.patch];   // ωi = -d
+        if (twoWay && cosD * s.cosEye > 0) P += (weight * m.diffuseF) * incoming.plus[s.patch];
+        return P;
+    }
+    // BSDF in the shading frame at the exact point (Phong interpolation).
+    Frame f(s.normal);
+    Vec3 wo = f.toLocal(s.toEye);
+    Vec3 in = f.toLocal(d);
+    P += weight * (evalBsdf(m, -in, wo) * incoming.minus[s.patch]);
+    if (twoWay) P += weight * (evalBsdf(m, in, wo) * incoming.plus[s.patch]);
+    return P;
+}
+
+void EyeEstimator::computePatchEye(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay) {
+    const size_t n = m_geometry.size();
+    m_patchEye.resize(n);
+    m_cornerEye.resize(3 * n);
+    const Vec3 eye = m_scene.camera().position();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            const Frame& f = m_geometry.frames[i];
+            const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
+            Vec3 toEye = normalize(eye - m_geometry.patches[i].centroid());
+            Vec3 wo = f.toLocal(toEye), in = f.toLocal(d);
+            Rgb L = wo.z > 0 ? m.emission : Rgb();
+            L += weight * (evalBsdf(m, -in, wo) * incoming.minus[i]);
+            if (twoWay) L += weight * (evalBsdf(m, in, wo) * incoming.plus[i]);
+            m_patchEye[i] = L;
+        }
+    }, tbb::simple_partitioner());
+    // Vertex smoothing: each corner takes the average of the compatible patches around it.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, 3 * n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t c = r.begin(); c != r.end(); ++c) {
+            Rgb sum;
+            uint32_t b = m_cornerStart[c], e = m_cornerStart[c + 1];
+            for (uint32_t k = b; k < e; ++k) sum += m_patchEye[m_cornerList[k]];
+            m_cornerEye[c] = sum / float(e - b);
+        }
+    }, tbb::simple_partitioner());
+}
+
+void EyeEstimator::buildCornerNeighbours() {
+    const auto& patches = m_geometry.patches;
+    const size_t corners = 3 * patches.size();
+    // Group corners by exact vertex position (sort by the coordinates' bits).
+    using Key = std::tuple<uint32_t, uint32_t, uint32_t, uint32_t>;
+    std::vector<Key> keys(corners);
+    for (size_t c = 0; c < corners; ++c) {
+        Vec3 p = patches[c / 3].p[c % 3];
+        uint32_t bits[3];
+        std::memcpy(bits, &p, sizeof bits);
+        keys[c] = {bits[0], bits[1], bits[2], uint32_t(c)};
+    }
+    std::sort(keys.begin(), keys.end());
+    m_cornerStart.assign(corners + 1, 0);
+    std::vector<std::vector<uint32_t>> lists(corners);
+    for (size_t g = 0; g < corners;) {
+        size_t h = g;
+        auto same = [&](size_t a, size_t b) {
+            return std::get<0>(keys[a]) == std::get<0>(keys[b]) && std::get<1>(keys[a]) == std::get<1>(keys[b]) &&
+                   std::get<2>(keys[a]) == std::get<2>(keys[b]);
+        };
+        while (h < corners && same(g, h)) ++h;
+        for (size_t a = g; a < h; ++a) {
+            uint32_t ca = std::get<3>(keys[a]);
+            const Patch& pa = patches[ca / 3];
+            for (size_t b = g; b < h; ++b) {
+                const Patch& pb = patches[std::get<3>(keys[b]) / 3];
+                if (pa.object == pb.object && pa.material == pb.material && dot(pa.ng, pb.ng) > kSmoothCos)
+                    lists[ca].push_back(std::get<3>(keys[b]) / 3);
+            }
+        }
+        g = h;
+    }
+    for (size_t c = 0; c < corners; ++c) {
+        RB_CHECK(!lists[c].empty());  // a patch is always compatible with itself
+        m_cornerStart[c + 1] = m_cornerStart[c] + uint32_t(lists[c].size());
+    }
+    m_cornerList.reserve(m_cornerStart[corners]);
+    for (const auto& l : lists) m_cornerList.insert(m_cornerList.end(), l.begin(), l.end());
+}
+
+void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
+                              std::vector<double>& sums) {
+    const bool perPatch = m_options.eye == BundleOptions::EyeEstimate::PerPatch;
+    if (perPatch) computePatchEye(incoming, d, weight, twoWay);
+    const int W = m_items.width, H = m_items.height, S = m_items.samplesPerPixel;
+    const int k = m_samplesPerIteration;
+    const int first = int((round * int64_t(k)) % S);
+    const float invK = 1.0f / float(k);
+    RB_CHECK(sums.size() == 3 * m_items.pixels());
+    tbb::parallel_for(tbb::blocked_range<int>(0, (H + kRowsPerTask - 1) / kRowsPerTask, 1),
+                      [&](const tbb::blocked_range<int>& r) {
+        for (int task = r.begin(); task != r.end(); ++task) {
+            int y0 = task * kRowsPerTask, y1 = std::min(H, y0 + kRowsPerTask);
+            for (size_t p = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W); p < end; ++p) {
+                Rgb P;
+                for (int j = 0; j < k; ++j) {
+                    const ItemSample& s = m_items.at((first + j) % S, p);
+                    if (!perPatch) {
+                        P += phong(s, incoming, d, weight, twoWay);
+                    } else if (s.patch == kNoPatch) {
+                        P += m_scene.environment();
+                    } else {
+                        const Rgb* c = &m_cornerEye[3 * size_t(s.patch)];
+                        P += c[0] * (1 - s.bary.x - s.bary.y) + c[1] * s.bary.x + c[2] * s.bary.y;
+                    }
+                }
+                P *= invK;
+                sums[3 * p] += double(P.r);
+                sums[3 * p + 1] += double(P.g);
+                sums[3 * p + 2] += double(P.b);
+            }
+        }
+    }, tbb::simple_partitioner());
+}
+
+}  // namespace rb

@@ -1,0 +1,102 @@
+// Furnace (DESIGN §6): a closed tessellated sphere, uniform Le and diffuse
+// albedo ρ, has L = Le/(1-ρ) everywhere — for the patch-projected operator too,
+// since a constant L is exactly representable. Both engines, both transfers.
+
+#include "rb/bsdf/materials.h"
+#include "rb/sampling/rng.h"
+#include "rb/sampling/warp.h"
+#include "rb/scene/loader.h"
+#include "rb/transport/bundle/bundle_test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace rb {
+namespace {
+
+struct FurnaceCase {
+    float albedo, emission;
+    BundleOptions::Engine engine;
+    bool twoWay;
+    BundleOptions::EyeEstimate eye = BundleOptions::EyeEstimate::Phong;
+    int eyeSamplesPerIteration = 1;
+};
+
+std::string caseName(const FurnaceCase& c) {
+    return std::string(c.engine == BundleOptions::Engine::Exact ? "exact" : "painter") +
+           (c.twoWay ? " two-way" : " one-way") + " rho=" + std::to_string(c.albedo) +
+           (c.eye == BundleOptions::EyeEstimate::Phong ? " phong" : " per-patch") + " spi=" +
+           std::to_string(c.eyeSamplesPerIteration);
+}
+
+void checkFurnace(const FurnaceCase& c) {
+    std::string spec = "furnace:albedo=" + std::to_string(c.albedo) + ",emission=" + std::to_string(c.emission);
+    LoadOptions lo;
+    lo.width = lo.height = 12;
+    auto scene = loadScene(spec, lo);
+    RenderSettings settings;
+    settings.seed = 17;
+    BundleOptions options;
+    options.engine = c.engine;
+    options.twoWay = c.twoWay;
+    options.eye = c.eye;
+    options.eyeSamplesPerIteration = c.eyeSamplesPerIteration;
+    BundleIteration it(*scene, settings, options);
+
+    // Burn-in K and batches: correlation between iterations decays like ρ^k, so
+    // batches of 40 (ρ^40 ≤ 1.4e-4) are independent for practical purposes.
+    const int K = 40, batches = 10, length = 40, M = batches * length;
+    test::BatchMeans bm = test::runBatches(it, K, batches, length);
+    const double rho = c.albedo, Le = c.emission;
+    // Energy defect of normal iteration [DESIGN §1]: iteration n (1-based)
+    // carries bounces 0..n, so averaging n = K+1..K+M misses on average
+    // Le/(1-ρ) · ρ^{K+2}(1-ρ^M)/((1-ρ)M) — below 1e-6 here, kept for honesty.
+    const double expected = Le / (1 - rho) - Le / (1 - rho) * std::pow(rho, K + 2) * (1 - std::pow(rho, M)) / ((1 - rho) * M);
+    for (int ch = 0; ch < 3; ++ch) {
+        double mean, se;
+        bm.imageMean(ch, mean, se);
+        // k = 5 batch standard errors (t with 9 d.o.f.: two-sided p ≈ 7e-4).
+        EXPECT_NEAR(mean, expected, 5 * se) << caseName(c) << " channel " << ch;
+        EXPECT_GT(se, 0.0);
+        // Power: with w halved the answer would be Le/(1-ρ/2) (w doubled diverges for
+        // ρ ≥ 0.5); the test must resolve that gap at the same k.
+        const double halved = Le / (1 - rho / 2);
+        EXPECT_LT(5 * se, expected - halved) << caseName(c);
+    }
+    // Every pixel (k = 8 for 144 pixels × 3 channels: t9 two-sided p ≈ 2e-5 each).
+    const Film& f = bm.batches[0];
+    for (size_t p = 0; p < f.size(); ++p)
+        EXPECT_NEAR(bm.mean(p, 1), expected, 8 * bm.standardError(p, 1) + 1e-6) << caseName(c) << " pixel " << p;
+}
+
+TEST(Furnace, BundleTransferMatchesLeOverOneMinusRho) {
+    for (auto engine : {BundleOptions::Engine::Exact, BundleOptions::Engine::Painter})
+        for (bool twoWay : {true, false}) {
+            checkFurnace({0.5f, 0.5f, engine, twoWay});
+            checkFurnace({0.8f, 0.2f, engine, twoWay});
+        }
+}
+
+TEST(Furnace, EyeEstimatesMatchLeOverOneMinusRho) {
+    // Vertex smoothing averages equal values, so the per-patch estimate is exact
+    // here too; and evaluating all item-buffer samples every iteration.
+    checkFurnace({0.5f, 0.5f, BundleOptions::Engine::Exact, true, BundleOptions::EyeEstimate::PerPatch, 1});
+    checkFurnace({0.5f, 0.5f, BundleOptions::Engine::Exact, true, BundleOptions::EyeEstimate::Phong, 0});
+}
+
+TEST(BundleMaterial, DiffuseShortcutMatchesLambertEval) {
+    auto lambert = makeLambert(Rgb(0.2f, 0.5f, 0.8f));
+    ASSERT_TRUE(lambert->isDiffuse());
+    BundleMaterial fast{lambert.get(), Rgb(), true, lambert->eval({0, 0, 1}, {0, 0, 1})};
+    BundleMaterial slow{lambert.get(), Rgb(), false, Rgb()};
+    Rng rng(3, 4);
+    for (int i = 0; i < 1000; ++i) {
+        Vec3 wi = uniformSphere(rng.next2D()), wo = uniformSphere(rng.next2D());
+        Rgb a = evalBsdf(fast, wi, wo), b = evalBsdf(slow, wi, wo);
+        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(a[c], b[c]);
+    }
+}
+
+}  // namespace
+}  // namespace rb

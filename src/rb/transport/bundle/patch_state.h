@@ -1,0 +1,73 @@
+#pragma once
+// Per-patch data of the ray-bundle method (DESIGN §3): static geometry in
+// structure-of-arrays form, and the O(n) iteration state — radiance L and
+// incoming radiance I, each only for the current direction pair ±d.
+
+#include "rb/bsdf/bsdf.h"
+#include "rb/core/frame.h"
+#include "rb/core/rgb.h"
+#include "rb/geometry/patch.h"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace rb {
+
+/// A material as the bundle method evaluates it; Lambertian BSDFs take a
+/// constant-f shortcut (no virtual call in the hot loops).
+struct BundleMaterial {
+    const Bsdf* bsdf = nullptr;
+    Rgb emission;       ///< one-sided Le on the geometric-normal side
+    bool diffuse = false;
+    Rgb diffuseF;       ///< f = ρ/π when diffuse
+};
+
+/// f(wi, wo) in a local frame. Opaque BSDFs are two-sided and zero across the
+/// tangent plane (bsdf.h), which the diffuse shortcut reproduces.
+inline Rgb evalBsdf(const BundleMaterial& m, Vec3 wi, Vec3 wo) {
+    if (m.diffuse) return wi.z * wo.z > 0 ? m.diffuseF : Rgb();
+    return m.bsdf->eval(wi, wo, TransportMode::Radiance);
+}
+
+/// Static per-patch data, built once.
+struct PatchGeometry {
+    std::span<const Patch> patches;
+    std::vector<Frame> frames;        ///< geometric frame (z = ng) of each patch
+    std::vector<float> invArea;       ///< 1 / A_i
+    std::vector<uint32_t> material;   ///< index into materials
+    std::vector<BundleMaterial> materials;
+    Vec3 center;                      ///< bounding sphere of all patches
+    float radius = 0;
+
+    size_t size() const { return patches.size(); }
+    /// Frames, areas and the bounding sphere; materials stay empty (tests of the
+    /// visibility layer need none).
+    static PatchGeometry build(std::span<const Patch> patches);
+};
+
+/// L_i(+d) and L_i(-d): radiance leaving patch i along ±d.
+struct PatchRadiance {
+    std::vector<Rgb> plus, minus;
+    void resize(size_t n) { plus.assign(n, Rgb()); minus.assign(n, Rgb()); }
+};
+
+/// I_i(ωi = +d) and I_i(ωi = -d): radiance arriving at patch i from ±d (ωi
+/// points away from the surface, toward where the light comes from), already
+/// weighted by the visible projected area: I_i(ω) = Σ_j A(i,j,ω)/A_i · L_j(-ω),
+/// estimated as Σ_lines δ²/A_i · L. The reflection then needs no cosine.
+struct PatchIncoming {
+    std::vector<Rgb> plus, minus;
+    void resize(size_t n) { plus.assign(n, Rgb()); minus.assign(n, Rgb()); }
+};
+
+/// Seconds spent in each phase of an iteration, summed over iterations.
+struct PhaseTimes {
+    double raster = 0;      ///< projection, rasterization, per-line ordering
+    double transfer = 0;    ///< gathering L along the lines into I
+    double reflection = 0;  ///< L(±d') from I(±d)
+    double image = 0;       ///< the image estimate
+    double total() const { return raster + transfer + reflection + image; }
+};
+
+}  // namespace rb

@@ -1,0 +1,63 @@
+// Why this estimator is unbiased [SK98 eqs. 30–34; DESIGN §3]:
+//
+// The projected transport operator for patch i is
+//   (T_F L)_i(ωo) = ∫_S² f_i(ωi, ωo) Σ_j A(i,j,ωi)/A_i · L_j(-ωi) dωi,
+// where ωi points from i toward the light and A(i,j,ωi) is the area of patch i
+// that sees patch j along ωi, projected onto the plane ⟂ ωi. The projection
+// carries the |cos θi| of the rendering equation (A_proj = ∫_{A_i} |cos θi| dx).
+//
+// The visibility map's pixel centres are a random lattice of density 1/δ²
+// (random rotation and sub-pixel shift), so for fixed ωi
+//   E[ #pixels where i's predecessor along ωi is j ] · δ² = A(i,j,ωi),
+// hence I_i(ωi) := Σ_pixels δ²/A_i · L_pred(-ωi) has expectation
+//   Σ_j A(i,j,ωi)/A_i · L_j(-ωi) — the integrand above without f.
+//
+// One-way: d uniform on the sphere, pdf 1/4π; only light travelling along +d is
+// moved, i.e. ωi = -d. E[4π f_i(-d, ωo) I_i(-d)] = ∫ f_i I_i dωi = (T_F L)_i(ωo).
+// Two-way: both ωi = -d and ωi = +d are used with the same d. For any g,
+//   E[g(d) + g(-d)] = 2 ∫ g dω / 4π, so ∫ g dω = 2π E[g(d) + g(-d)]: w = 2π.
+// (Equivalently: the unordered line {d, -d} has density 1/2π over the
+// hemisphere of axes.) The furnace test fails by a factor of 2 with the wrong w.
+//
+// L_{n-1} is known only along ±d_n (it was made for that pair), which is all the
+// transfer along d_n reads; T*_n L_{n-1} is then evaluated for the next pair ±d'
+// (and for the eye), which is the paper's (T*(ω_m) L(ω_m))_i(ω_{m+1}).
+
+#include "rb/transport/bundle/reflection.h"
+
+#include "rb/transport/bundle/visibility_engine.h"
+
+#include <tbb/parallel_for.h>
+
+namespace rb {
+
+void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,
+             bool twoWay, PatchRadiance& radiance) {
+    const size_t n = geometry.size();
+    radiance.plus.resize(n);
+    radiance.minus.resize(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            const Frame& f = geometry.frames[i];
+            const BundleMaterial& m = geometry.materials[geometry.material[i]];
+            Vec3 in = f.toLocal(d);        // ωi = +d; ωi = -d is -in
+            Vec3 out = f.toLocal(dNext);   // ωo = +d'; ωo = -d' is -out
+            const Rgb& Ip = incoming.plus[i];
+            const Rgb& Im = incoming.minus[i];
+            // Le on the front (geometric normal, local +z) side only.
+            Rgb Lp = out.z > 0 ? m.emission : Rgb();
+            Lp += weight * (evalBsdf(m, -in, out) * Im);
+            if (twoWay) Lp += weight * (evalBsdf(m, in, out) * Ip);
+            radiance.plus[i] = Lp;
+            if (twoWay) {
+                Rgb Lm = out.z < 0 ? m.emission : Rgb();
+                Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
+                radiance.minus[i] = Lm;
+            } else {
+                radiance.minus[i] = Rgb();
+            }
+        }
+    }, tbb::simple_partitioner());
+}
+
+}  // namespace rb

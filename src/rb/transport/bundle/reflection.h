@@ -1,0 +1,20 @@
+#pragma once
+// Step 3 of a ray-bundle iteration (DESIGN §3.3): reflect the incoming radiance
+// of direction pair ±d into the next pair ±d'.
+
+#include "rb/core/math.h"
+#include "rb/transport/bundle/patch_state.h"
+
+namespace rb {
+
+/// L_i(±d') = Le_i(±d') + w Σ_{ωi ∈ {+d,-d}} f_i(ωi, ±d') I_i(ωi), for every
+/// patch, in its geometric frame. One-way (twoWay = false) fills only L(+d').
+void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,
+             bool twoWay, PatchRadiance& radiance);
+
+/// The Monte Carlo weight w: 2π when both ±d are transferred (an undirected
+/// line; its axis has density 1/2π over the hemisphere of axes), 4π for one
+/// way (d has density 1/4π over the sphere).
+inline float transferWeight(bool twoWay) { return twoWay ? kTwoPi : kFourPi; }
+
+}  // namespace rb

@@ -1,0 +1,54 @@
+#include "rb/transport/bundle/transfer.h"
+
+#include "rb/core/check.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+namespace rb {
+
+void gatherIncoming(const TransferJob& job, std::span<const std::span<LineFragment>> frags, PatchIncoming& incoming) {
+    const size_t n = job.geometry.size();
+    const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
+    RB_CHECK(frags.size() == chunks);
+    incoming.plus.resize(n);
+    incoming.minus.resize(n);
+    const Rgb* Lplus = job.radiance.plus.data();
+    const Rgb* Lminus = job.radiance.minus.data();
+    const float scale = float(job.map.pixelArea());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t c = r.begin(); c != r.end(); ++c) {
+            size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
+            Rgb* Iplus = incoming.plus.data();
+            Rgb* Iminus = incoming.minus.data();
+            std::fill(Iplus + lo, Iplus + hi, Rgb());
+            std::fill(Iminus + lo, Iminus + hi, Rgb());
+            for (const LineFragment& f : frags[c]) {
+                // Light going along +d arrives from the predecessor: ωi = -d.
+                Iminus[f.patch] += f.pred == kNoPatch ? job.environment : Lplus[f.pred];
+                // Light going along -d arrives from the successor: ωi = +d.
+                if (job.twoWay) Iplus[f.patch] += f.succ == kNoPatch ? job.environment : Lminus[f.succ];
+            }
+            for (size_t i = lo; i < hi; ++i) {
+                float w = scale * job.geometry.invArea[i];
+                Iplus[i] *= w;
+                Iminus[i] *= w;
+            }
+        }
+    }, tbb::simple_partitioner());
+}
+
+void normalizeIncoming(const TransferJob& job, PatchIncoming& incoming) {
+    const size_t n = job.geometry.size();
+    const float scale = float(job.map.pixelArea());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            float w = scale * job.geometry.invArea[i];
+            incoming.plus[i] *= w;
+            incoming.minus[i] *= w;
+        }
+    }, tbb::simple_partitioner());
+}
+
+}  // namespace rb

@@ -1,0 +1,146 @@
+// Furnace [DESIGN §6]: a closed sphere with uniform emission Le and Lambertian
+// albedo ρ has L = Le/(1-ρ) everywhere. This checks the splat normalisation
+// (pinhole importance, cosines, 1/d²), the emitter weights and the chain's
+// Russian roulette of both light methods at once. A wide 90° camera makes a
+// cos³/cos⁴ mistake visible as a centre/border difference.
+#include "rb/scene/loader.h"
+#include "rb/transport/light/light_test_util.h"
+#include "rb/transport/path_tracer/path_tracer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rb {
+
+namespace {
+
+constexpr int kRes = 16;
+// K independent seeds; their spread gives the standard error (K-1 = 7 degrees
+// of freedom). k = 5: P(|t_7| > 5) ≈ 0.0016 per comparison.
+constexpr int kSeeds = 8;
+constexpr double kSigmas = 5.0;
+constexpr int kIterations = 20;
+
+struct FurnaceCase {
+    double albedo, emission;
+};
+
+std::unique_ptr<Scene> furnace(const FurnaceCase& c) {
+    std::string name = "furnace:albedo=" + std::to_string(c.albedo) + ",emission=" + std::to_string(c.emission);
+    auto scene = loadScene(name);
+    CameraDesc desc;
+    desc.position = scene->bounds().center();
+    desc.lookAt = desc.position + Vec3(0.3f, 0.2f, 1.0f);
+    desc.vfovDegrees = 90.0f;
+    desc.width = desc.height = kRes;
+    scene->setCamera(Camera(desc));
+    return scene;
+}
+
+bool centre(int x, int y) { return std::abs(2 * x + 1 - kRes) < kRes / 2 && std::abs(2 * y + 1 - kRes) < kRes / 2; }
+
+void expectFurnace(test::LightMethod method, const FurnaceCase& c, int raysPerIteration) {
+    auto scene = furnace(c);
+    LightOptions options;
+    options.chains = 8;
+    options.raysPerIteration = raysPerIteration;
+    std::vector<double> all, inner, outer;
+    for (int s = 0; s < kSeeds; ++s) {
+        Film film = test::renderLight(method, *scene, 1000 + uint64_t(s), options, kIterations);
+        ASSERT_TRUE(film.allFinite());
+        all.push_back(test::regionMean(film, [](int, int) { return true; }));
+        inner.push_back(test::regionMean(film, centre));
+        outer.push_back(test::regionMean(film, [](int x, int y) { return !centre(x, y); }));
+    }
+    double rho = c.albedo, le = c.emission;
+    double expected = le / (1 - rho);
+    if (method == test::LightMethod::SingleRay) {
+        // Normal iteration over M steps per chain misses (k-1)/M of bounce k:
+        // Σ_k (k-1) ρ^k Le / M = Le ρ²/((1-ρ)² M) [DESIGN §1, energy defect].
+        double steps = double(raysPerIteration) * kIterations;
+        expected -= le * rho * rho / ((1 - rho) * (1 - rho) * steps);
+    }
+    struct Region {
+        const char* name;
+        test::Estimate e;
+    };
+    for (const Region& r : {Region{"all", test::estimate(all)}, Region{"centre", test::estimate(inner)},
+                            Region{"border", test::estimate(outer)}}) {
+        SCOPED_TRACE(r.name);
+        std::printf("  %-6s mean %.5f ± %.5f (expected %.5f)\n", r.name, r.e.mean, r.e.stdError, expected);
+        // Power: the test must resolve a 3% error.
+        EXPECT_LT(kSigmas * r.e.stdError, 0.03 * expected);
+        EXPECT_NEAR(r.e.mean, expected, kSigmas * r.e.stdError);
+    }
+}
+
+}  // namespace
+
+TEST(LightFurnace, SingleRayMatchesLeOverOneMinusRhoHalf) {
+    expectFurnace(test::LightMethod::SingleRay, {0.5, 0.5}, 2000);
+}
+TEST(LightFurnace, SingleRayMatchesLeOverOneMinusRhoBright) {
+    expectFurnace(test::LightMethod::SingleRay, {0.8, 0.2}, 2000);
+}
+TEST(LightFurnace, LightTracerMatchesLeOverOneMinusRhoHalf) {
+    expectFurnace(test::LightMethod::LightTrace, {0.5, 0.5}, 1000);
+}
+TEST(LightFurnace, LightTracerMatchesLeOverOneMinusRhoBright) {
+    expectFurnace(test::LightMethod::LightTrace, {0.8, 0.2}, 400);
+}
+
+// Shading normals: the furnace sphere (level 1, 80 patches) with radial vertex
+// normals. Energy is no longer conserved (L ≈ 0.99, not 1), but every unbiased
+// estimator of the same equation agrees: the path tracer evaluates the BSDF in
+// the shading frame (radiance mode), the light methods need Veach's adjoint
+// correction for that. Without it both light methods gave 0.9978 ± 0.0004
+// against the path tracer's 0.9919 ± 0.0012 (8 seeds each), a 5σ difference.
+TEST(LightFurnace, SmoothShadingNormalsAgreeWithPathTracerThroughAdjointCorrection) {
+    auto base = loadScene("furnace:albedo=0.5,emission=0.5,level=1");
+    Vec3 centre = base->bounds().center();
+    std::vector<Patch> patches = base->patches();
+    for (Patch& p : patches)
+        for (int k = 0; k < 3; ++k) {
+            Vec3 radial = normalize(centre - p.p[k]);
+            p.n[k] = dot(radial, p.ng) > 0 ? radial : -radial;
+        }
+    CameraDesc desc;
+    desc.position = centre;
+    desc.lookAt = centre + Vec3(0.3f, 0.2f, 1.0f);
+    desc.vfovDegrees = 90.0f;
+    desc.width = desc.height = kRes;
+    Scene scene("smooth-furnace", Camera(desc), base->materials(), base->objects(), patches, base->environment());
+
+    auto mean = [](const Film& f) { return test::regionMean(f, [](int, int) { return true; }); };
+    std::vector<double> path, single, trace;
+    LightOptions options;
+    options.chains = 8;
+    options.raysPerIteration = 2000;
+    for (int s = 0; s < kSeeds; ++s) {
+        RenderSettings settings;
+        settings.seed = 300 + uint64_t(s);
+        auto pt = makePathTracer(scene, settings);
+        for (int i = 0; i < 100; ++i) pt->iterate(i);
+        path.push_back(mean(pt->image()));
+        single.push_back(mean(test::renderLight(test::LightMethod::SingleRay, scene, settings.seed, options, 30)));
+        trace.push_back(mean(test::renderLight(test::LightMethod::LightTrace, scene, settings.seed, options, 16)));
+    }
+    test::Estimate p = test::estimate(path);
+    for (const auto& [name, values] : {std::pair{"light", single}, std::pair{"lighttrace", trace}}) {
+        SCOPED_TRACE(name);
+        test::Estimate l = test::estimate(values);
+        double se = std::sqrt(p.stdError * p.stdError + l.stdError * l.stdError);
+        std::printf("  %-10s %.5f ± %.5f  path %.5f ± %.5f\n", name, l.mean, l.stdError, p.mean, p.stdError);
+        // Power: the 0.006 that a missing correction costs must be resolved at 4σ.
+        EXPECT_LT(4 * se, 0.006);
+        EXPECT_NEAR(l.mean, p.mean, kSigmas * se);
+    }
+}
+
+}  // namespace rb

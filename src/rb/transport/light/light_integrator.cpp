@@ -1,0 +1,160 @@
+// The driver shared by --method light and --method lighttrace: fixed chains,
+// per-chain splat lists merged in chain order, normal iteration averaging with
+// burn-in [DESIGN §1], plus the deterministic M·Le image.
+
+#include "rb/transport/light/light.h"
+
+#include "rb/core/check.h"
+#include "rb/transport/light/direct_view.h"
+#include "rb/transport/light/light_path.h"
+#include "rb/transport/light/single_ray.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <algorithm>
+#include <sstream>
+#include <vector>
+
+namespace rb {
+
+int LightOptions::resolvedRaysPerIteration(int pixels) const {
+    if (raysPerIteration > 0) return raysPerIteration;
+    int c = resolvedChains();
+    return std::max(1, (pixels + c - 1) / c);
+}
+
+std::string LightOptions::describe() const {
+    std::ostringstream os;
+    os << "chains=" << resolvedChains() << " raysPerIteration="
+       << (raysPerIteration > 0 ? std::to_string(raysPerIteration) : "auto") << " directSpp=" << resolvedDirectSamples();
+    return os.str();
+}
+
+namespace {
+
+class LightIntegratorBase : public Integrator {
+public:
+    virtual ChainStats stats() const = 0;
+};
+
+/// Advances one chain of either kind by `count` units, appending its splats.
+void advance(SingleRayChain& chain, int count, std::vector<Splat>& out) {
+    for (int i = 0; i < count; ++i)
+        if (std::optional<Splat> s = chain.step()) out.push_back(*s);
+}
+void advance(LightPathChain& chain, int count, std::vector<Splat>& out) {
+    for (int i = 0; i < count; ++i) chain.walk(out);
+}
+
+template <class Chain>
+class ChainIntegrator final : public LightIntegratorBase {
+public:
+    ChainIntegrator(const Scene& scene, const RenderSettings& settings, const LightOptions& options,
+                    std::string method, std::string unitOfWork)
+        : m_settings(settings), m_options(options), m_method(std::move(method)),
+          m_unitOfWork(std::move(unitOfWork)) {
+        const Camera& camera = scene.camera();
+        m_pixels = size_t(camera.width()) * size_t(camera.height());
+        m_perChain = options.resolvedRaysPerIteration(int(m_pixels));
+        int chains = options.resolvedChains();
+        m_chains.reserve(size_t(chains));
+        for (int c = 0; c < chains; ++c) m_chains.emplace_back(scene, settings.seed, uint64_t(c));
+        m_splats.resize(size_t(chains));
+        m_sum.assign(3 * m_pixels, 0.0);
+        m_direct = directView(scene, settings.seed, options.resolvedDirectSamples());
+    }
+
+    void iterate(int64_t index) override {
+        RB_CHECK(index == m_done);
+        const int chains = int(m_chains.size());
+        // One task per chain: each chain owns its Rng and its splat list.
+        tbb::parallel_for(tbb::blocked_range<int>(0, chains, 1), [&](const tbb::blocked_range<int>& r) {
+            for (int c = r.begin(); c < r.end(); ++c) {
+                m_splats[size_t(c)].clear();
+                advance(m_chains[size_t(c)], m_perChain, m_splats[size_t(c)]);
+            }
+        }, tbb::simple_partitioner());
+        ++m_done;
+        if (index < m_settings.burnIn) return;  // burn-in: chains advance, nothing is averaged
+        // Merge in chain order, then in step order: the sum is thread-count independent.
+        for (const std::vector<Splat>& list : m_splats)
+            for (const Splat& s : list)
+                for (int ch = 0; ch < 3; ++ch) m_sum[3 * size_t(s.pixel) + size_t(ch)] += double(s.value[ch]);
+        ++m_counted;
+    }
+
+    Film image() const override {
+        Film film = m_direct;
+        if (m_counted == 0) return film;
+        // Normal iteration: P̃ = M Le + (1/K) Σ_k M T*_k L_{k-1}, K = counted units of all chains.
+        double inv = 1.0 / (double(m_counted) * double(m_chains.size()) * double(m_perChain));
+        for (size_t i = 0; i < m_pixels; ++i)
+            film[i] += Rgb(float(m_sum[3 * i] * inv), float(m_sum[3 * i + 1] * inv), float(m_sum[3 * i + 2] * inv));
+        return film;
+    }
+
+    std::string unitName() const override { return "iterations"; }
+
+    std::string describe() const override {
+        std::ostringstream os;
+        os << m_method << ": " << m_chains.size() << " chains x " << m_perChain << ' ' << m_unitOfWork
+           << " per iteration (" << m_options.describe() << "), seed=" << m_settings.seed
+           << " burnIn=" << m_settings.burnIn
+           << ", M*Le from " << m_options.resolvedDirectSamples() << " jittered primary rays/pixel ("
+           << kEdgeStrata * kEdgeStrata << " at emitter edges)"
+           << ", shading normals: Veach adjoint correction (exactly 1 on flat patches)"
+           << ", environment only seen directly";
+        return os.str();
+    }
+
+    ChainStats stats() const override {
+        ChainStats total;
+        for (const Chain& c : m_chains) {
+            const ChainStats& s = c.stats();
+            total.rays += s.rays;
+            total.eyeConnections += s.eyeConnections;
+            total.walks += s.walks;
+            total.splats += s.splats;
+            total.maxCarriedLuminance = std::max(total.maxCarriedLuminance, s.maxCarriedLuminance);
+        }
+        return total;
+    }
+
+private:
+    RenderSettings m_settings;
+    LightOptions m_options;
+    std::string m_method, m_unitOfWork;
+    size_t m_pixels = 0;
+    int m_perChain = 1;
+    std::vector<Chain> m_chains;
+    std::vector<std::vector<Splat>> m_splats;
+    std::vector<double> m_sum;
+    Film m_direct;
+    int64_t m_done = 0, m_counted = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> makeSingleRayIntegrator(const Scene& scene, const RenderSettings& settings,
+                                                    const LightOptions& options) {
+    return std::make_unique<ChainIntegrator<SingleRayChain>>(
+        scene, settings, options, "light (SK98 sec. 4 single-ray stochastic iteration)",
+        "transport rays (+1 shadow ray to the eye each)");
+}
+
+std::unique_ptr<Integrator> makeLightTracer(const Scene& scene, const RenderSettings& settings,
+                                            const LightOptions& options) {
+    return std::make_unique<ChainIntegrator<LightPathChain>>(
+        scene, settings, options, "lighttrace (independent light paths, Russian roulette)",
+        "light paths (a shadow ray to the eye per vertex)");
+}
+
+ChainStats lightChainStats(const Integrator& integrator) {
+    const auto* light = dynamic_cast<const LightIntegratorBase*>(&integrator);
+    RB_CHECK(light != nullptr);
+    return light->stats();
+}
+
+}  // namespace rb

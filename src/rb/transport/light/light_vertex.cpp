@@ -1,0 +1,62 @@
+#include "rb/transport/light/light_vertex.h"
+
+#include "rb/core/check.h"
+#include "rb/core/math.h"
+#include "rb/sampling/warp.h"
+
+#include <cmath>
+
+namespace rb {
+
+LightVertex makeLightVertex(const Scene& scene, const Ray& ray, const Hit& hit, Rgb power) {
+    const Patch& patch = scene.patch(hit.patch);
+    LightVertex v;
+    v.patch = hit.patch;
+    v.p = patch.point(hit.bary);
+    v.ng = patch.ng;
+    // Flat patches take ng itself, so the correction below is exactly 1 and the
+    // carried power follows SK98's recursion to the last bit [DESIGN §2].
+    v.flat = patch.n[0] == patch.ng && patch.n[1] == patch.ng && patch.n[2] == patch.ng;
+    v.ns = v.flat ? patch.ng : patch.shadingNormal(hit.bary);
+    v.frame = Frame(v.ns);
+    v.bsdf = scene.materialOf(hit.patch).bsdf.get();
+    RB_CHECK(v.bsdf != nullptr);
+    v.wArrive = -ray.d;
+    v.power = power;
+    return v;
+}
+
+float shadingCorrection(const LightVertex& v, Vec3 wNext) {
+    if (v.flat) return 1.0f;
+    float den = std::fabs(dot(v.wArrive, v.ng)) * std::fabs(dot(wNext, v.ns));
+    if (!(den > 0)) return 0.0f;
+    return std::fabs(dot(v.wArrive, v.ns)) * std::fabs(dot(wNext, v.ng)) / den;
+}
+
+std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, Rng& rng) {
+    const EmitterSampler& emitters = scene.emitters();
+    if (emitters.empty()) return std::nullopt;
+    float uPatch = rng.next1D();
+    Vec2 uPoint = rng.next2D();
+    Vec2 uDir = rng.next2D();
+    EmitterSample s = emitters.sample(uPatch, uPoint);
+    if (!(s.pdfA > 0)) return std::nullopt;
+    Vec3 local = cosineHemisphere(uDir);
+    if (!(local.z > 0)) return std::nullopt;
+    Vec3 d = Frame(s.n).toWorld(local);
+    // Le cosθ / (pdfA · cosθ/π): the cosine cancels exactly [SK98 eq. 25].
+    return EmitterRay{spawnRay(s.p, s.n, d), s.Le * (kPi / s.pdfA)};
+}
+
+std::optional<ScatterRay> scatterFrom(const LightVertex& v, Rng& rng) {
+    float uLobe = rng.next1D();
+    Vec2 u = rng.next2D();
+    std::optional<BsdfSample> bs = v.bsdf->sample(v.localArrive(), uLobe, u, TransportMode::Importance);
+    if (!bs || !(bs->pdfW > 0) || bs->weight.isBlack()) return std::nullopt;
+    Vec3 d = normalize(v.frame.toWorld(bs->wi));
+    float corr = shadingCorrection(v, d);
+    if (!(corr > 0)) return std::nullopt;
+    return ScatterRay{spawnRay(v.p, v.ng, d), bs->weight * corr};
+}
+
+}  // namespace rb

@@ -1,0 +1,64 @@
+#pragma once
+// Building blocks shared by both light methods: a surface point that received
+// power, emitter rays, adjoint BSDF sampling with the shading-normal correction.
+//
+// Conventions (bsdf.h, pbrt's for light paths): at a light vertex the argument
+// `wo` of Bsdf::eval/sample is the direction TOWARD THE PREVIOUS VERTEX (where the
+// power came from) and `wi` the direction the power leaves in; the mode is
+// TransportMode::Importance, the adjoint [Veach 1997 §3.7, §5.2].
+
+#include "rb/core/frame.h"
+#include "rb/core/rgb.h"
+#include "rb/geometry/camera.h"
+#include "rb/geometry/ray_caster.h"
+#include "rb/sampling/rng.h"
+#include "rb/scene/scene.h"
+
+#include <cstdint>
+#include <optional>
+
+namespace rb {
+
+/// A point x_n that received power Φ_n from direction ω_n (SK98 §4).
+struct LightVertex {
+    uint32_t patch = 0;
+    Vec3 p;              ///< position
+    Vec3 ng;             ///< geometric normal of the patch
+    Vec3 ns;             ///< shading normal (== ng exactly on flat patches)
+    Frame frame;         ///< shading frame around ns
+    const Bsdf* bsdf = nullptr;
+    Vec3 wArrive;        ///< unit, world, points back to where the power came from
+    Rgb power;           ///< Φ_n, RGB, in scene power units
+    bool flat = true;    ///< ns == ng: the shading-normal correction is exactly 1
+
+    Vec3 localArrive() const { return frame.toLocal(wArrive); }
+};
+
+/// The vertex a ray hit; `power` is what it carries there.
+LightVertex makeLightVertex(const Scene& scene, const Ray& ray, const Hit& hit, Rgb power);
+
+/// Veach's adjoint correction for shading normals (Veach 1997 eq. 5.19; pbrt-v3
+/// CorrectShadingNormal): a particle scattered from wArrive into wNext gets
+/// |wArrive·ns| |wNext·ng| / (|wArrive·ng| |wNext·ns|). 1 on flat patches; 0 when
+/// a denominator vanishes (grazing at float precision: zero-measure, dropped).
+float shadingCorrection(const LightVertex& v, Vec3 wNext);
+
+/// A ray leaving an emitter, its power weight Le cosθ / (pdfA pdfW) = π Le / pdfA.
+struct EmitterRay {
+    Ray ray;
+    Rgb weight;
+};
+/// Point ∝ patch power (luminance), uniform on the patch; direction cosine-weighted
+/// about the emitting side. Empty when the scene has no emitter.
+std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, Rng& rng);
+
+/// A scattered particle: the ray and the factor its power is multiplied by,
+/// f cosθ / pdf times the shading-normal correction.
+struct ScatterRay {
+    Ray ray;
+    Rgb weight;
+};
+/// Samples the next direction at v with Bsdf::sample(..., Importance).
+std::optional<ScatterRay> scatterFrom(const LightVertex& v, Rng& rng);
+
+}  // namespace rb

@@ -1,0 +1,48 @@
+#include "rb/transport/light/single_ray.h"
+
+#include <algorithm>
+
+namespace rb {
+
+SingleRayChain::SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream)
+    : m_scene(&scene), m_rng(seed, stream), m_emittedLum(scene.emittedPower().luminance()) {}
+
+std::optional<Splat> SingleRayChain::step() {
+    if (!(m_emittedLum > 0)) return std::nullopt;  // nothing emits: L = 0 beyond M·Le
+
+    // Φ_{n+1} = Φe + Φ_n ⊙ a(x_n, ω_n) and q = lum Φe / lum Φ_{n+1} [SK98 §4; header].
+    Rgb continued;
+    if (m_point) continued = m_point->power * m_point->bsdf->albedo(m_point->localArrive());
+    float continuedLum = std::max(continued.luminance(), 0.0f);
+    float totalLum = m_emittedLum + continuedLum;
+    float q = m_emittedLum / totalLum;
+
+    std::optional<Ray> ray;
+    Rgb power;
+    if (!m_point || continuedLum <= 0 || m_rng.next1D() < q) {
+        ++m_stats.walks;
+        if (std::optional<EmitterRay> e = sampleEmitterRay(*m_scene, m_rng)) {
+            ray = e->ray;
+            power = e->weight / q;
+        }
+    } else if (std::optional<ScatterRay> s = scatterFrom(*m_point, m_rng)) {
+        ray = s->ray;
+        // Point branch: Φ_n (f cos/pdf) c_s / (1-q), with 1-q = lum(Φ_n a)/lum Φ_{n+1}.
+        power = m_point->power * s->weight * (totalLum / continuedLum);
+    }
+    m_point.reset();
+    if (!ray) return std::nullopt;  // a zero-weight sample: no point receives power
+
+    ++m_stats.rays;
+    std::optional<Hit> hit = m_scene->rays().intersect(*ray);
+    if (!hit) return std::nullopt;  // the ray left the scene: no point [DESIGN §2]
+    m_point = makeLightVertex(*m_scene, *ray, *hit, power);
+    m_stats.maxCarriedLuminance = std::max(m_stats.maxCarriedLuminance, double(power.luminance()));
+
+    ++m_stats.eyeConnections;
+    std::optional<Splat> splat = splatToEye(*m_scene, *m_point);
+    if (splat) ++m_stats.splats;
+    return splat;
+}
+
+}  // namespace rb

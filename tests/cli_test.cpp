@@ -1,0 +1,134 @@
+// The CLI as a user meets it: bad input gives one line naming the file, line
+// and field, exit code 2, and leaves no output behind.
+
+#include "rb/image/image_io.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+    int exitCode;
+    std::string err;
+};
+
+RunResult runCli(const std::string& args) {
+    fs::path errFile = fs::temp_directory_path() / ("rb_cli_err_" + std::to_string(::getpid()));
+    std::string cmd = std::string(RB_CLI_PATH) + " " + args + " 2>" + errFile.string() + " >/dev/null";
+    int status = std::system(cmd.c_str());
+    std::ifstream in(errFile);
+    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    fs::remove(errFile);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
+}
+
+int lineCount(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+class CliTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::temp_directory_path() / ("rb_cli_" + std::to_string(::getpid()) + "_" +
+                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    std::string write(const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return (dir / name).string();
+    }
+    /// Runs, expects exit 2 with a single error line containing every `needle`,
+    /// and no file left in the output folder.
+    void expectInputError(const std::string& args, std::initializer_list<std::string> needles) {
+        size_t before = std::distance(fs::directory_iterator(dir), fs::directory_iterator{});
+        RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+        for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
+        size_t after = std::distance(fs::directory_iterator(dir), fs::directory_iterator{});
+        EXPECT_EQ(before, after) << "a partial output was left in " << dir;
+    }
+    fs::path dir;
+};
+
+TEST_F(CliTest, UnknownSceneFileIsOneLineWithExitCode2) {
+    expectInputError("render " + (dir / "missing.json").string() + " -q -o " + (dir / "a.exr").string(),
+                     {"missing.json"});
+}
+
+TEST_F(CliTest, MalformedJsonNamesLineAndColumn) {
+    std::string scene = write("bad.json", "{\n  \"camera\": {\n    \"position\": [0, 0, ]\n  }\n}\n");
+    expectInputError("render " + scene + " -q -o " + (dir / "a.exr").string(), {"bad.json:3:"});
+}
+
+TEST_F(CliTest, NanTimeIsRejected) {
+    expectInputError("render furnace --time nan -q -o " + (dir / "a.exr").string(), {"--time", "nan"});
+}
+
+TEST_F(CliTest, NegativeIterationsAreRejected) {
+    expectInputError("render furnace --iterations -5 -q -o " + (dir / "a.exr").string(), {"--iterations"});
+}
+
+TEST_F(CliTest, UnknownMethodListsTheMethods) {
+    expectInputError("render furnace --method raytrace -q -o " + (dir / "a.exr").string(), {"raytrace", "bundle", "path"});
+}
+
+TEST_F(CliTest, UnknownFlagIsExitCode2) {
+    RunResult r = runCli("render furnace --frobnicate 3");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+}
+
+TEST_F(CliTest, UnwritableOutputFolderFailsBeforeRendering) {
+    expectInputError("render furnace -q -o " + (dir / "no" / "such" / "folder.exr").string(), {"folder.exr", "does not exist"});
+}
+
+TEST_F(CliTest, BadResolutionIsRejected) {
+    expectInputError("render furnace --resolution 12xq -q -o " + (dir / "a.exr").string(), {"--resolution"});
+}
+
+TEST_F(CliTest, UnknownBuiltinSceneListsTheBuiltins) {
+    expectInputError("render cornel -q -o " + (dir / "a.exr").string(), {"cornel", "cornell"});
+}
+
+TEST_F(CliTest, CompareOfMissingImageNamesIt) {
+    expectInputError("compare " + (dir / "x.exr").string() + " " + (dir / "y.exr").string(), {"x.exr"});
+}
+
+TEST_F(CliTest, RenderWritesExrAndPngAndSameSeedReproduces) {
+    std::string a = (dir / "a.exr").string(), b = (dir / "b.exr").string(), p = (dir / "a.png").string();
+    std::string common = " --method path --spp 2 --resolution 16x16 -q --seed 7 ";
+    ASSERT_EQ(runCli("render furnace" + common + "-o " + a + " --png " + p).exitCode, 0);
+    ASSERT_EQ(runCli("render furnace" + common + "-o " + b).exitCode, 0);
+    EXPECT_TRUE(fs::exists(p));
+    rb::Film fa = rb::readImage(a), fb = rb::readImage(b);
+    ASSERT_EQ(fa.width(), 16);
+    EXPECT_EQ(fa.pixels(), fb.pixels());
+    // No temporary files are left beside the outputs.
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(CliTest, InfoPrintsPatchCountAndPower) {
+    fs::path out = dir / "info.txt";
+    int status = std::system((std::string(RB_CLI_PATH) + " info cornell > " + out.string()).c_str());
+    ASSERT_EQ(WEXITSTATUS(status), 0);
+    std::ifstream in(out);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("patches"), std::string::npos) << text;
+    EXPECT_NE(text.find("power"), std::string::npos) << text;
+}
+
+}  // namespace
