@@ -4,12 +4,36 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 
 namespace rb::cli {
 
+// Fail before rendering, not after an hour of it.
+void checkOutputPath(const std::string& flag, const std::string& path, const std::string& extension) {
+    namespace fs = std::filesystem;
+    fs::path p(path);
+    if (p.extension() != extension)
+        throw InputError(FileLoc{path}, flag + ": the file name must end in " + extension);
+    fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        throw InputError(FileLoc{path}, flag + ": cannot write output: folder '" + dir.string() + "' does not exist");
+    if (::access(dir.c_str(), W_OK) != 0)
+        throw InputError(FileLoc{path}, flag + ": cannot write output: folder '" + dir.string() + "' is not writable");
+}
+
+namespace {
+std::string builtinList() {
+    std::string list;
+    for (const std::string& n : builtinSceneNames()) list += (list.empty() ? "" : ", ") + n;
+    return list;
+}
+}  // namespace
+
 void SceneFlags::add(CLI::App& app) {
-    app.add_option("scene", scene, "Built-in name (cornell, cornell-glossy, furnace[:albedo=A,emission=E]), "
-                                   "a .json scene or an .obj file")
+    app.add_option("scene", scene, "A built-in scene (" + builtinList() + "; parameters as "
+                                   "furnace:albedo=0.5,emission=0.5), or a .json, .obj, .ply or .bpt file")
         ->required();
     app.add_option("--resolution", resolution, "Image size WxH, overriding the camera's");
     app.add_option("--patches", patches, "Subdivide uniformly to about N patches");
@@ -40,6 +64,48 @@ LoadOptions SceneFlags::loadOptions() const {
         o.height = h;
     }
     return o;
+}
+
+void MethodFlags::add(CLI::App& app) {
+    app.add_option("--method", settings.method, "bundle (default), path, light or lighttrace");
+    app.add_option("--seed", settings.seed, "Random seed; the same seed and thread count give the same image");
+    app.add_option("--threads", settings.threads, "Worker threads (0 = all cores)");
+    app.add_option("--burn-in", settings.burnIn, "Discard the first K iterations (stochastic iteration)");
+    app.add_flag("-q,--quiet", settings.quiet, "No progress or log lines on stderr");
+    // Ray-bundle method.
+    app.add_option("--engine", engine, "bundle: visibility engine, exact (default) or painter");
+    app.add_option("--transfer", transfer, "bundle: two-way (default, w = 2π) or one-way (w = 4π)");
+    app.add_option("--map-resolution", options.bundle.mapResolution,
+                   "bundle: visibility map N x N (0 = from the patch count)");
+    app.add_option("--eye", eye, "bundle: image estimate, phong (default) or per-patch");
+    app.add_option("--eye-samples", options.bundle.eyeSamplesPerPixel, "bundle: item-buffer samples per pixel");
+    // Path tracer.
+    app.add_option("--max-depth", options.path.maxDepth, "path: maximum path length (0 = Russian roulette only)");
+    app.add_flag("--no-nee", noNee, "path: BSDF sampling only, no next-event estimation");
+    // Light tracers.
+    app.add_option("--chains", options.light.chains, "light, lighttrace: independent chains (0 = 64)");
+}
+
+void MethodFlags::resolve() {
+    if (settings.threads < 0) throw InputError("--threads: must be >= 0");
+    if (settings.burnIn < 0) throw InputError("--burn-in: must be >= 0");
+    if (options.bundle.mapResolution < 0 || options.bundle.mapResolution > 8192)
+        throw InputError("--map-resolution: must be in [0, 8192]");
+    if (options.bundle.eyeSamplesPerPixel < 1 || options.bundle.eyeSamplesPerPixel > 256)
+        throw InputError("--eye-samples: must be in [1, 256]");
+    if (options.path.maxDepth < 0) throw InputError("--max-depth: must be >= 0");
+    if (options.light.chains < 0) throw InputError("--chains: must be >= 0");
+    if (engine == "exact") options.bundle.engine = BundleOptions::Engine::Exact;
+    else if (engine == "painter") options.bundle.engine = BundleOptions::Engine::Painter;
+    else throw InputError("--engine: unknown engine \"" + engine + "\" (available: exact, painter)");
+    if (transfer == "two-way") options.bundle.twoWay = true;
+    else if (transfer == "one-way") options.bundle.twoWay = false;
+    else throw InputError("--transfer: unknown mode \"" + transfer + "\" (available: two-way, one-way)");
+    if (eye == "phong") options.bundle.eye = BundleOptions::EyeEstimate::Phong;
+    else if (eye == "per-patch") options.bundle.eye = BundleOptions::EyeEstimate::PerPatch;
+    else throw InputError("--eye: unknown estimate \"" + eye + "\" (available: phong, per-patch)");
+    options.path.nee = !noNee;
+    settings.maxDepth = options.path.maxDepth;
 }
 
 }  // namespace rb::cli

@@ -1,13 +1,20 @@
 #pragma once
 // Helpers shared by the CLI's subcommands.
 
+#include "rb/render/settings.h"
 #include "rb/scene/loader.h"
+#include "rb/transport/methods.h"
 
 #include <CLI/CLI.hpp>
 
 #include <string>
 
 namespace rb::cli {
+
+/// The ray-bundle method's default tessellation for coarsely modelled scenes: a
+/// finite-element method needs patches smaller than the features of the light,
+/// and 10k patches is where the Cornell box stops looking faceted.
+inline constexpr int kBundleMinimumPatches = 10000;
 
 /// Scene-loading flags every subcommand that takes a SCENE accepts.
 struct SceneFlags {
@@ -19,6 +26,22 @@ struct SceneFlags {
     /// Validates the flags (InputError on bad values) and turns them into LoadOptions.
     LoadOptions loadOptions() const;
 };
+
+/// Flags of the rendering methods and the run (seed, threads, burn-in),
+/// shared by `render` and `converge`.
+struct MethodFlags {
+    RenderSettings settings;
+    MethodOptions options;
+    std::string engine = "exact", transfer = "two-way", eye = "phong";
+    bool noNee = false;
+    void add(CLI::App& app);
+    /// Validates the flags (InputError on bad values) and fills options.
+    void resolve();
+};
+
+/// Fails before rendering, not after an hour of it: the path must end in
+/// `extension` and its folder must exist and be writable.
+void checkOutputPath(const std::string& flag, const std::string& path, const std::string& extension);
 
 /// Throws InputError "--flag: value is not a finite number >= lo" etc.
 void requireFinite(const std::string& flag, double value, double lo);

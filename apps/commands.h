@@ -4,9 +4,6 @@
 
 #include "cli_util.h"
 
-#include "rb/render/settings.h"
-#include "rb/transport/methods.h"
-
 #include <CLI/CLI.hpp>
 
 namespace rb::cli {
@@ -16,13 +13,10 @@ struct RenderCommand {
     int run();
     CLI::App* app;
     SceneFlags sceneFlags;
-    RenderSettings settings;
-    MethodOptions methodOptions;
+    MethodFlags methodFlags;
     int64_t spp = 0;
     std::string output, png;
     double exposure = 0;
-    std::string engine = "exact", transfer = "two-way", eye = "phong";
-    bool noNee = false;
 };
 
 struct InfoCommand {
@@ -37,6 +31,26 @@ struct CompareCommand {
     int run();
     CLI::App* app;
     std::string test, reference;
+};
+
+struct ConvergeCommand {
+    explicit ConvergeCommand(CLI::App& parent);
+    int run();
+    CLI::App* app;
+    SceneFlags sceneFlags;
+    MethodFlags methodFlags;
+    std::string sequences = "pcg";
+    int64_t iterations = 1000;
+    int64_t referenceIterations = 0;
+    std::string reference, prefix = "converge";
+};
+
+struct PlotCommand {
+    explicit PlotCommand(CLI::App& parent);
+    int run();
+    CLI::App* app;
+    std::string csv, output, title;
+    std::string xColumn = "seconds", yColumn = "relative_l1", groupColumn = "sequence";
 };
 
 }  // namespace rb::cli

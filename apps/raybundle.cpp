@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     rb::cli::RenderCommand render(app);
     rb::cli::InfoCommand info(app);
     rb::cli::CompareCommand compare(app);
+    rb::cli::ConvergeCommand converge(app);
+    rb::cli::PlotCommand plot(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
         if (app.got_subcommand(render.app)) return render.run();
         if (app.got_subcommand(info.app)) return info.run();
         if (app.got_subcommand(compare.app)) return compare.run();
+        if (app.got_subcommand(converge.app)) return converge.run();
+        if (app.got_subcommand(plot.app)) return plot.run();
     } catch (const rb::InputError& e) {
         std::fprintf(stderr, "raybundle: %s\n", e.what());
         return rb::kInputErrorExitCode;

@@ -131,4 +131,37 @@ TEST_F(CliTest, InfoPrintsPatchCountAndPower) {
     EXPECT_NE(text.find("power"), std::string::npos) << text;
 }
 
+TEST_F(CliTest, ConvergeRejectsUnknownSequence) {
+    expectInputError("converge furnace --sequences pcg,sobol2 -q -o " + (dir / "c").string(), {"sobol2", "halton"});
+}
+
+TEST_F(CliTest, ConvergeWritesCsvWithOneRowPerScheduledPointAndAnSvg) {
+    std::string prefix = (dir / "c").string();
+    RunResult r = runCli("converge furnace --resolution 8x8 --sequences pcg,halton --iterations 10 "
+                         "--reference-iterations 20 -q -o " + prefix);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream csv(prefix + ".csv");
+    std::string line;
+    int rows = 0;
+    std::getline(csv, line);
+    EXPECT_EQ(line, "sequence,iterations,seconds,relative_l1");
+    while (std::getline(csv, line)) ++rows;
+    // round(10^(k/10)) for k = 0..10, deduplicated: 1 2 3 4 5 6 8 10.
+    EXPECT_EQ(rows, 2 * 8);
+    EXPECT_TRUE(fs::exists(prefix + ".svg"));
+    EXPECT_TRUE(fs::exists(prefix + "-reference.exr"));
+}
+
+TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {
+    std::string csv = write("t.csv", "method,seconds,rel_l1\na,1,0.5\na,10,0.1\nb,1,0.4\nb,10,0.2\n");
+    expectInputError("plot " + csv + " --x seconds --y l1 --group method -o " + (dir / "p.svg").string(),
+                     {"t.csv:1", "l1", "rel_l1"});
+    ASSERT_EQ(runCli("plot " + csv + " --y rel_l1 --group method -o " + (dir / "p.svg").string()).exitCode, 0);
+    std::ifstream in(dir / "p.svg");
+    std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    size_t lines = 0;
+    for (size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++lines;
+    EXPECT_EQ(lines, 2u);
+}
+
 }  // namespace

@@ -1,0 +1,97 @@
+#include "commands.h"
+
+#include "rb/core/error.h"
+#include "rb/experiments/convergence.h"
+#include "rb/image/image_io.h"
+#include "rb/render/render_loop.h"
+#include "rb/sampling/sequences.h"
+#include "rb/transport/bundle/bundle.h"
+
+#include <tbb/global_control.h>
+
+#include <cstdio>
+#include <optional>
+#include <sstream>
+
+namespace rb::cli {
+
+namespace {
+// The reference's directions come from pcg under a different seed than any
+// measured run, so it shares no direction with them. The item buffer and the
+// raster jitter keep settings.seed: the image estimate's fixed sub-pixel
+// samples are part of what is being converged to, not of the error.
+constexpr uint64_t kReferenceSequenceSeed = 0x9e3779b97f4a7c15ull;
+
+std::vector<std::string> splitList(const std::string& list) {
+    std::vector<std::string> items;
+    std::stringstream ss(list);
+    for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) items.push_back(item);
+    return items;
+}
+}  // namespace
+
+ConvergeCommand::ConvergeCommand(CLI::App& parent) {
+    app = parent.add_subcommand("converge", "Relative L1 error against iterations for several direction sequences "
+                                            "(the paper's Figure 7): writes PREFIX.csv and PREFIX.svg");
+    sceneFlags.add(*app);
+    methodFlags.add(*app);
+    app->add_option("--sequences", sequences, "Comma-separated: pcg, rand, drand48, halton, hammersley, pin, "
+                                              "sobol-owen, halton-cp");
+    app->add_option("--iterations", iterations, "Iterations per sequence");
+    app->add_option("--reference", reference, "Reference EXR; default: a long pcg run (see --reference-iterations)");
+    app->add_option("--reference-iterations", referenceIterations,
+                    "Iterations of the reference run made without --reference (default 16 x --iterations)");
+    app->add_option("-o,--output", prefix, "Output prefix: writes PREFIX.csv and PREFIX.svg");
+}
+
+int ConvergeCommand::run() {
+    RenderSettings& settings = methodFlags.settings;
+    methodFlags.resolve();
+    if (settings.method != "bundle")
+        throw InputError("--method: converge takes bundle only (the light methods do not draw from a sequence yet)");
+    if (iterations < 1) throw InputError("--iterations: must be >= 1");
+    if (referenceIterations < 0) throw InputError("--reference-iterations: must be >= 0");
+    std::vector<std::string> names = splitList(sequences);
+    if (names.empty()) throw InputError("--sequences: give at least one sequence");
+    for (const std::string& n : names) makeSequence(n, 0);  // InputError naming the valid ones
+    checkOutputPath("--output", prefix + ".csv", ".csv");
+
+    std::optional<tbb::global_control> threadLimit;
+    if (settings.threads > 0)
+        threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
+    LoadOptions loadOptions = sceneFlags.loadOptions();
+    loadOptions.minimumPatches = kBundleMinimumPatches;
+    auto scene = loadScene(sceneFlags.scene, loadOptions);
+    const BundleOptions& bundle = methodFlags.options.bundle;
+
+    Film ref;
+    if (!reference.empty()) {
+        ref = readImage(reference);
+    } else {
+        RenderSettings refSettings = settings;
+        refSettings.iterations = referenceIterations > 0 ? referenceIterations : 16 * iterations;
+        refSettings.timeSeconds = 0;
+        if (!settings.quiet)
+            std::fprintf(stderr, "raybundle: reference: %lld pcg iterations\n", (long long)refSettings.iterations);
+        auto integrator = makeBundleIntegrator(*scene, refSettings, bundle, makeSequence("pcg", kReferenceSequenceSeed));
+        RenderStats stats = runProgressive(*integrator, refSettings);
+        ref = integrator->image();
+        writeExr(prefix + "-reference.exr", ref);
+        if (!settings.quiet)
+            std::fprintf(stderr, "raybundle: reference took %.1f s; wrote %s-reference.exr\n", stats.seconds,
+                         prefix.c_str());
+    }
+
+    ConvergenceOptions copt;
+    copt.quiet = settings.quiet;
+    ConvergenceResult result = runConvergence(names, iterations, ref, [&](const std::string& name) {
+        return makeBundleIntegrator(*scene, settings, bundle, makeSequence(name, settings.seed));
+    }, copt);
+    writeConvergenceCsv(prefix + ".csv", result);
+    writeConvergenceSvg(prefix + ".svg", result, "Relative L1 error vs iterations: " + sceneFlags.scene);
+    if (!settings.quiet) std::fprintf(stderr, "raybundle: wrote %s.csv and %s.svg\n", prefix.c_str(), prefix.c_str());
+    return 0;
+}
+
+}  // namespace rb::cli
