@@ -153,7 +153,7 @@ void expectAgreement(const Scene& scene, test::LightMethod method, const Renders
         std::vector<double> pm, lm;
         for (const Film& f : path.replicas) pm.push_back(test::regionMean(f, inObject));
         for (const Film& f : light.replicas) lm.push_back(test::regionMean(f, inObject));
-        test::Estimate p = test::estimate(pm), l = test::estimate(lm);
+        test::MeanAndError p = test::meanAndError(pm), l = test::meanAndError(lm);
         double se = std::sqrt(p.stdError * p.stdError + l.stdError * l.stdError);
         std::printf("  %-12s %5lld px  path %.5f ± %.5f  light %.5f ± %.5f  diff %+.2f%% (%.1f sigma)\n",
                     scene.objects()[obj].name.c_str(), static_cast<long long>(count), p.mean, p.stdError, l.mean,

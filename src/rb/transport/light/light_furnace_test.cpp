@@ -68,10 +68,10 @@ void expectFurnace(test::LightMethod method, const FurnaceCase& c, int raysPerIt
     }
     struct Region {
         const char* name;
-        test::Estimate e;
+        test::MeanAndError e;
     };
-    for (const Region& r : {Region{"all", test::estimate(all)}, Region{"centre", test::estimate(inner)},
-                            Region{"border", test::estimate(outer)}}) {
+    for (const Region& r : {Region{"all", test::meanAndError(all)}, Region{"centre", test::meanAndError(inner)},
+                            Region{"border", test::meanAndError(outer)}}) {
         SCOPED_TRACE(r.name);
         std::printf("  %-6s mean %.5f ± %.5f (expected %.5f)\n", r.name, r.e.mean, r.e.stdError, expected);
         // Power: the test must resolve a 3% error.
@@ -131,10 +131,10 @@ TEST(LightFurnace, SmoothShadingNormalsAgreeWithPathTracerThroughAdjointCorrecti
         single.push_back(mean(test::renderLight(test::LightMethod::SingleRay, scene, settings.seed, options, 30)));
         trace.push_back(mean(test::renderLight(test::LightMethod::LightTrace, scene, settings.seed, options, 16)));
     }
-    test::Estimate p = test::estimate(path);
+    test::MeanAndError p = test::meanAndError(path);
     for (const auto& [name, values] : {std::pair{"light", single}, std::pair{"lighttrace", trace}}) {
         SCOPED_TRACE(name);
-        test::Estimate l = test::estimate(values);
+        test::MeanAndError l = test::meanAndError(values);
         double se = std::sqrt(p.stdError * p.stdError + l.stdError * l.stdError);
         std::printf("  %-10s %.5f ± %.5f  path %.5f ± %.5f\n", name, l.mean, l.stdError, p.mean, p.stdError);
         // Power: the 0.006 that a missing correction costs must be resolved at 4σ.

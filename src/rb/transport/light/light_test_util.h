@@ -6,6 +6,8 @@
 #include "rb/scene/scene.h"
 #include "rb/transport/light/light.h"
 
+#include "rb/testing/statistics.h"
+
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -32,18 +34,6 @@ inline Film renderLight(LightMethod method, const Scene& scene, uint64_t seed, c
     auto integrator = makeLight(method, scene, seed, options);
     for (int i = 0; i < iterations; ++i) integrator->iterate(i);
     return integrator->image();
-}
-
-/// Mean and standard error of the mean of independent values.
-struct Estimate {
-    double mean = 0, stdError = 0;
-};
-inline Estimate estimate(const std::vector<double>& v) {
-    double n = double(v.size()), sum = 0, sum2 = 0;
-    for (double x : v) sum += x;
-    double mean = sum / n;
-    for (double x : v) sum2 += (x - mean) * (x - mean);
-    return {mean, std::sqrt(sum2 / (n - 1) / n)};
 }
 
 /// Channel-average mean over the pixels where `select(x, y)` holds.

@@ -6,6 +6,8 @@
 #include "rb/scene/scene.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 
+#include "rb/testing/statistics.h"
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -32,18 +34,6 @@ inline std::array<double, 4> channelMeans(const Film& film) {
     for (int k = 0; k < 3; ++k) m[size_t(k)] /= double(film.size());
     m[3] = (m[0] + m[1] + m[2]) / 3.0;
     return m;
-}
-
-/// Mean and standard error of the mean of independent values.
-struct MeanAndError {
-    double mean = 0, stdError = 0;
-};
-inline MeanAndError meanAndError(const std::vector<double>& v) {
-    double n = double(v.size()), sum = 0, sum2 = 0;
-    for (double x : v) sum += x;
-    double mean = sum / n;
-    for (double x : v) sum2 += (x - mean) * (x - mean);
-    return {mean, std::sqrt(sum2 / (n - 1) / n)};
 }
 
 }  // namespace rb::test
