@@ -6,3 +6,4 @@ target_compile_definitions(cli_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundl
   RB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests raybundle)
 gtest_discover_tests(cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_subdirectory(scenes)

@@ -7,6 +7,7 @@
 #include "rb/scene/obj_import.h"
 #include "rb/scene/shapes.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -101,6 +102,28 @@ SceneDesc furnaceFromParams(const std::string& spec, const std::map<std::string,
     return d;
 }
 
+SceneDesc terrainFromParams(const std::string& spec, const std::map<std::string, std::string>& params) {
+    TerrainSceneParams p;
+    for (const auto& [key, value] : params) {
+        if (key == "light") {
+            if (value == "sun") p.light = TerrainLight::Sun;
+            else if (value == "overcast") p.light = TerrainLight::Overcast;
+            else if (value == "dusk") p.light = TerrainLight::Dusk;
+            else throw InputError(FileLoc{spec}, "light: \"" + value + "\" is not one of sun, overcast, dusk");
+        } else if (key == "waves") {
+            const double x = parseValue(spec, key, value);
+            // Beyond ~2 the steepest slope exceeds 1 and the sea folds over itself.
+            if (x < 0 || x > 2) throw InputError(FileLoc{spec}, "waves: " + value + " is not in 0..2");
+            p.waves = float(x);
+        } else {
+            throw InputError(FileLoc{spec}, "unknown parameter \"" + key + "\" (valid: light, waves)");
+        }
+    }
+    SceneDesc d = terrainSceneDesc(p);
+    d.name = spec;
+    return d;
+}
+
 }  // namespace
 
 CameraDesc cornellCamera() {
@@ -142,17 +165,22 @@ SceneDesc furnaceDesc(const FurnaceParams& p) {
     return d;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"cornell", "cornell-glossy", "furnace"}; }
+std::vector<std::string> builtinSceneNames() { return {"cornell", "cornell-glossy", "furnace", "room", "flake", "terrain"}; }
 
 std::optional<SceneDesc> builtinSceneDesc(const std::string& spec) {
     const size_t colon = spec.find(':');
     const std::string name = spec.substr(0, colon);
     const bool hasParams = colon != std::string::npos;
-    if (name != "furnace" && name != "cornell" && name != "cornell-glossy") return std::nullopt;
+    const std::vector<std::string> names = builtinSceneNames();
+    if (std::find(names.begin(), names.end(), name) == names.end()) return std::nullopt;
     const auto params = hasParams ? parseParams(spec, spec.substr(colon + 1)) : std::map<std::string, std::string>{};
     if (name == "furnace") return furnaceFromParams(spec, params);
+    if (name == "terrain") return terrainFromParams(spec, params);
     if (hasParams) throw InputError(FileLoc{spec}, "built-in scene \"" + name + "\" takes no parameters");
-    SceneDesc d = name == "cornell" ? cornellBoxDesc() : cornellGlossyDesc();
+    SceneDesc d = name == "cornell"  ? cornellBoxDesc()
+                  : name == "room"   ? roomSceneDesc()
+                  : name == "flake"  ? flakeSceneDesc()
+                                     : cornellGlossyDesc();
     d.name = name;
     return d;
 }

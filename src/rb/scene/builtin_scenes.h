@@ -6,6 +6,10 @@
 //                    camera at the centre of a closed icosphere (radius 1,
 //                    20·4^l triangles, l = 3 → 1280), fronts facing inward,
 //                    Lambert ρ and uniform emission Le: L = Le/(1-ρ) everywhere.
+//   room             the paper's room: Beethoven bust, teapot, ball (docs/scenes.md)
+//   flake            the paper's golden sphere-flake (docs/scenes.md)
+//   terrain[:light=sun|overcast|dusk,waves=a]
+//                    the paper's fractal landscape with a wavy sea (docs/scenes.md)
 
 #include "rb/scene/scene_desc.h"
 
@@ -30,5 +34,16 @@ struct FurnaceParams {
     int level = 3;
 };
 SceneDesc furnaceDesc(const FurnaceParams& p);
+
+/// The paper's three test scenes [SK98 §7], as in scenes/room.json,
+/// scenes/flake.json and scenes/terrain*.json (docs/scenes.md).
+SceneDesc roomSceneDesc();
+SceneDesc flakeSceneDesc();
+enum class TerrainLight { Sun, Overcast, Dusk };
+struct TerrainSceneParams {
+    TerrainLight light = TerrainLight::Sun;
+    float waves = 0.5f;   ///< amplitude of the largest wave (scene units, 0 = flat sea)
+};
+SceneDesc terrainSceneDesc(const TerrainSceneParams& p);
 
 }  // namespace rb

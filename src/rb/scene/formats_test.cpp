@@ -265,7 +265,7 @@ TEST(Bezier, TeapotTessellatesToAnOutwardSurface) {
 
 TEST(JsonScene, PaperRoomHasAboutNineThousandPatches) {
     auto s = loadScene(kSourceDir + "/scenes/room.json");
-    EXPECT_EQ(s->objects().size(), 4u);
+    EXPECT_EQ(s->objects().size(), 11u);   // room: 6 quads, lamp, pedestal, bust, teapot, ball
     EXPECT_GT(s->patches().size(), 8500u);
     EXPECT_LT(s->patches().size(), 10000u);
     // Everything sits inside the room's [-2,2] x [0,3] x [-2,2].

@@ -6,12 +6,15 @@
 #include "rb/scene/obj_import.h"
 #include "rb/scene/ply_import.h"
 #include "rb/scene/shapes.h"
+#include "rb/scene/sphere_flake.h"
+#include "rb/scene/terrain.h"
 #include "rb/scene/text_file.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 
 namespace fs = std::filesystem;
@@ -160,7 +163,7 @@ public:
 
     void parse(JsonObject o) {
         const std::string type = o.string("type", std::nullopt);
-        static const std::vector<std::string> kTypes = {"mesh", "quad", "box", "sphere"};
+        static const std::vector<std::string> kTypes = {"mesh", "quad", "box", "sphere", "sphereflake", "terrain", "water"};
         if (std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end())
             o.fail("type", "unknown object type \"" + type + "\" (valid: " + joinNames(kTypes) + ")");
         Transform xf;
@@ -174,6 +177,17 @@ public:
         MeshDesc mesh;
         if (type == "quad") {
             mesh = makeQuad(mat);
+        } else if (type == "sphereflake") {
+            mesh = parseSphereFlake(o, mat);
+        } else if (type == "terrain") {
+            mesh = parseTerrain(o, mat);
+        } else if (type == "water") {
+            WaterParams w;
+            w.size = o.number("size", w.size, NumRange::positive());
+            w.cells = int(o.integer("cells", w.cells, 1, 4096));
+            w.level = o.number("level", w.level);
+            w.waves = o.number("waves", w.waves, {0, 2, false, false});
+            mesh = makeWater(mat, w);
         } else if (type == "box") {
             mesh = makeBox(mat, o.boolean("inward", false));
         } else {
@@ -195,6 +209,53 @@ public:
     }
 
 private:
+    // Procedural objects [docs/scene-format.md]: the same generators as the built-in scenes.
+    MeshDesc parseSphereFlake(JsonObject& o, uint32_t mat) {
+        SphereFlakeParams p;
+        p.depth = int(o.integer("depth", p.depth, 0, 5));
+        p.radius = o.number("radius", p.radius, NumRange::positive());
+        p.ratio = o.number("ratio", p.ratio, {0, 1, true, true});
+        p.base = o.vec3("base", p.base);
+        if (const nlohmann::json* v = o.get("levels")) {
+            if (!v->is_array() || v->empty()) o.fail("levels", "expected a non-empty array of icosphere levels, got " + describeJson(*v));
+            p.levels.clear();
+            for (size_t i = 0; i < v->size(); ++i) {
+                const std::string ptr = o.pointerOf("levels") + "/" + std::to_string(i);
+                const double x = checkedNumber(o.doc(), ptr, (*v)[i], {0, 6});
+                if (x != std::floor(x)) o.doc().fail(ptr, describeJson((*v)[i]) + " is not an integer");
+                p.levels.push_back(int(x));
+            }
+        }
+        // The same guard as the builder's, before generating: 9^5 spheres at level 6 is 4 G triangles.
+        if (sphereFlakeTriangles(p) > size_t(20) * 1000 * 1000)
+            o.fail("depth", "the sphere-flake would have " + std::to_string(sphereFlakeTriangles(p)) +
+                                " triangles (limit 20000000)");
+        return makeSphereFlake(mat, p);
+    }
+
+    MeshDesc parseTerrain(JsonObject& o, uint32_t mat) {
+        TerrainParams p;
+        p.seed = uint64_t(o.integer("seed", int64_t(p.seed), 0, int64_t(1) << 53));
+        p.level = int(o.integer("level", p.level, 1, 11));
+        p.size = o.number("size", p.size, NumRange::positive());
+        p.height = o.number("height", p.height, NumRange::nonNegative());
+        p.roughness = o.number("roughness", p.roughness, {0, 1, false, false});
+        p.island = o.number("island", p.island);
+        p.bands = {{-std::numeric_limits<float>::infinity(), mat}};
+        if (const nlohmann::json* v = o.get("bands")) {
+            if (!v->is_array()) o.fail("bands", "expected an array of {\"above\": h, \"material\": m}, got " + describeJson(*v));
+            for (size_t i = 0; i < v->size(); ++i) {
+                JsonObject b(m_doc, (*v)[i], o.pointerOf("bands") + "/" + std::to_string(i));
+                const float above = b.number("above", std::nullopt);
+                if (above < p.bands.back().first) b.fail("above", "bands must be in increasing order of height");
+                const uint32_t m = lookup(b, "material", b.string("material", std::nullopt));
+                b.finish();
+                p.bands.emplace_back(above, m);
+            }
+        }
+        return makeTerrain(p);
+    }
+
     std::optional<uint32_t> material(JsonObject& o, bool required) {
         const nlohmann::json* v = o.get("material");
         if (!v) {
