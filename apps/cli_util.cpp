@@ -79,6 +79,8 @@ void MethodFlags::add(CLI::App& app) {
                    "bundle: visibility map N x N (0 = from the patch count)");
     app.add_option("--eye", eye, "bundle: image estimate, phong (default) or per-patch");
     app.add_option("--eye-samples", options.bundle.eyeSamplesPerPixel, "bundle: item-buffer samples per pixel");
+    app.add_option("--direct", direct, "bundle: direct light by shadow rays (shadow, default) or by the bundles "
+                                       "alone (bundle, the paper's pure method)");
     // Path tracer.
     app.add_option("--max-depth", options.path.maxDepth, "path: maximum path length (0 = Russian roulette only)");
     app.add_flag("--no-nee", noNee, "path: BSDF sampling only, no next-event estimation");
@@ -104,6 +106,9 @@ void MethodFlags::resolve() {
     if (eye == "phong") options.bundle.eye = BundleOptions::EyeEstimate::Phong;
     else if (eye == "per-patch") options.bundle.eye = BundleOptions::EyeEstimate::PerPatch;
     else throw InputError("--eye: unknown estimate \"" + eye + "\" (available: phong, per-patch)");
+    if (direct == "shadow") options.bundle.direct = BundleOptions::Direct::Shadow;
+    else if (direct == "bundle") options.bundle.direct = BundleOptions::Direct::Bundle;
+    else throw InputError("--direct: unknown mode \"" + direct + "\" (available: shadow, bundle)");
     options.path.nee = !noNee;
     settings.maxDepth = options.path.maxDepth;
 }

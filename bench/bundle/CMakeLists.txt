@@ -1,3 +1,6 @@
 # Ray-bundle iteration: ms per phase and iterations/s (DESIGN §6 "keep measured numbers").
 add_executable(bench_bundle bench_bundle.cpp)
 target_link_libraries(bench_bundle PRIVATE rb_bundle benchmark::benchmark rb_warnings)
+# Error against wall time with and without shadow-ray direct light (docs/data/direct_light.csv).
+add_executable(bench_direct_light direct_light_error.cpp)
+target_link_libraries(bench_direct_light PRIVATE rb_bundle rb_path_tracer rb_image rb_warnings)

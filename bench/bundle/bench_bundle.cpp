@@ -27,7 +27,8 @@ const Scene& cornell(int patches) {
     return *s;
 }
 
-/// Args: target patches, threads, engine (0 exact, 1 painter), eye samples per iteration (0 = all 4).
+/// Args: target patches, threads, engine (0 exact, 1 painter), eye samples per iteration (0 = all 4),
+/// direct light (0 shadow rays, the default; 1 bundles only).
 void BM_BundleIteration(benchmark::State& state) {
     const Scene& scene = cornell(int(state.range(0)));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(1)));
@@ -36,6 +37,7 @@ void BM_BundleIteration(benchmark::State& state) {
     options.mapResolution = 512;
     options.engine = state.range(2) == 0 ? BundleOptions::Engine::Exact : BundleOptions::Engine::Painter;
     options.eyeSamplesPerIteration = int(state.range(3));
+    options.direct = state.range(4) == 0 ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
     BundleIteration it(scene, settings, options);
     for (int i = 0; i < 3; ++i) it.step(true);  // warm the buffers
     it.resetTimes();
@@ -50,15 +52,16 @@ void BM_BundleIteration(benchmark::State& state) {
     state.counters["transfer_ms"] = 1e3 * t.transfer / double(n);
     state.counters["reflect_ms"] = 1e3 * t.reflection / double(n);
     state.counters["image_ms"] = 1e3 * t.image / double(n);
+    state.counters["direct_ms"] = 1e3 * t.direct / double(n);
     state.counters["it/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
     state.counters["B/patch"] = it.bytesPerPatch();
     state.counters["scratchMB"] = double(it.engineScratchBytes()) / 1e6;
 }
 
 BENCHMARK(BM_BundleIteration)
-    ->ArgNames({"patches", "threads", "painter", "eyeSpi"})
-    ->ArgsProduct({{10000, 50000}, {1, 2}, {0, 1}, {1}})
-    ->Args({50000, 2, 0, 0})
+    ->ArgNames({"patches", "threads", "painter", "eyeSpi", "pureBundle"})
+    ->ArgsProduct({{10000, 50000}, {1, 2}, {0, 1}, {1}, {0, 1}})
+    ->Args({50000, 2, 0, 0, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);

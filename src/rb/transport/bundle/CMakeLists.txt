@@ -2,6 +2,7 @@
 rb_module(NAME bundle
   SOURCES
     bundle_options.cpp
+    direct_light.cpp
     visibility_map.cpp
     patch_state.cpp
     exact_engine.cpp
@@ -18,7 +19,9 @@ rb_module(NAME bundle
     engine_test.cpp
     furnace_test.cpp
     determinism_test.cpp
-  TEST_LABELS stat)
+    direct_light_test.cpp
+  TEST_LABELS stat
+  TEST_DEPS rb_path_tracer)
 
 # Cross-method comparison with the path tracer: minutes, so its own binary and label.
 if(RB_BUILD_TESTS)

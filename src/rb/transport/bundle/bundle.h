@@ -3,7 +3,9 @@
 // main method [SK98 §5–6; DESIGN §3]. One uniformly random global direction
 // per iteration; the radiance of every patch is transferred along it at once
 // through a visibility map, reflected into the next direction, and reflected
-// toward the eye for the image estimate.
+// toward the eye for the image estimate. By default the light reflected once
+// from small emitters is computed by shadow rays instead (direct_light.h), and
+// the bundles carry only the rest.
 
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
@@ -26,13 +28,31 @@ struct BundleOptions {
     /// Phong: BSDF and shading normal at each pixel's visible point (item buffer);
     /// PerPatch: one eye radiance per patch, smoothed over the vertices.
     enum class EyeEstimate { Phong, PerPatch } eye = EyeEstimate::Phong;
-    /// Item-buffer samples per pixel (jittered, stratified when a square).
-    int eyeSamplesPerPixel = 4;
+    /// Item-buffer samples per pixel (jittered, stratified when a square). Their
+    /// jitter is fixed for the whole run, so they are the antialiasing of the
+    /// image: with 4, the light's and the blocks' edges keep the relative L1 of
+    /// the Cornell box at 256² near 5% whatever the iteration count
+    /// (docs/data/direct_light.csv); 16, one per iteration, cost the same per
+    /// iteration and lower that floor.
+    int eyeSamplesPerPixel = 16;
     /// How many of them one iteration evaluates, rotating through the rest in
     /// later iterations (0 = all every iteration). The average over iterations
     /// still weights every sample equally once the iterations are a multiple of
     /// eyeSamplesPerPixel / this; 1 quarters the cost of the image estimate.
     int eyeSamplesPerIteration = 1;
+    /// How the light reflected once from the emitters is found (direct_light.h).
+    /// Shadow: by shadow rays ("first shot"): next-event estimation with MIS at the
+    /// eye's visible points and one shadow ray per patch per iteration; the
+    /// bundles carry only the rest. Bundle: the paper's pure method.
+    enum class Direct { Shadow, Bundle } direct = Direct::Shadow;
+    /// With Direct::Shadow, an emitting material is served by shadow rays when its
+    /// area is at most this fraction of the scene's surface area, otherwise by the
+    /// bundles (1 = every emitter by shadow rays). Why: a global line's hits are
+    /// spread over the surfaces ∝ area, so an emitter with area fraction a is found
+    /// by about a share a of the lines; at a ≥ 0.2 (the furnace: a = 1) the free
+    /// bundle estimate is nearly as good as a shadow ray and the emitted power is
+    /// everywhere, while a small light (Cornell: a ≈ 0.01) needs the shadow rays.
+    float shadowAreaFraction = 0.2f;
 
     std::string describe() const;
 };

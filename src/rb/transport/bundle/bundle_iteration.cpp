@@ -16,13 +16,20 @@ namespace {
 /// is the only thing a sequence experiment changes (DESIGN §4).
 constexpr uint64_t kRasterStream = 0xb0d1e5ull;
 
-std::vector<BundleMaterial> bundleMaterials(const Scene& scene) {
+}  // namespace
+
+std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const BundleOptions& options) {
     std::vector<BundleMaterial> out;
-    for (const Material& m : scene.materials()) {
+    const std::vector<uint8_t> shadow = shadowMaterials(scene, options);
+    for (size_t i = 0; i < scene.materials().size(); ++i) {
+        const Material& m = scene.materials()[i];
         BundleMaterial b;
         b.bsdf = m.bsdf.get();
         RB_CHECK(b.bsdf != nullptr);
         b.emission = m.emission;
+        // Emitters served by shadow rays send only their reflected light along
+        // the global lines: their Le reaches the receivers as D (direct_light.h).
+        b.transported = shadow[i] ? Rgb() : m.emission;
         b.diffuse = b.bsdf->isDiffuse();
         if (b.diffuse) b.diffuseF = b.bsdf->eval({0, 0, 1}, {0, 0, 1});
         out.push_back(b);
@@ -30,9 +37,11 @@ std::vector<BundleMaterial> bundleMaterials(const Scene& scene) {
     return out;
 }
 
-PatchGeometry sceneGeometry(const Scene& scene) {
+namespace {
+
+PatchGeometry sceneGeometry(const Scene& scene, const BundleOptions& options) {
     PatchGeometry g = PatchGeometry::build(scene.patches());
-    g.materials = bundleMaterials(scene);
+    g.materials = bundleMaterials(scene, options);
     return g;
 }
 
@@ -45,20 +54,26 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
       m_weight(transferWeight(options.twoWay)),
       m_mapResolution(options.mapResolution > 0 ? options.mapResolution
                                                 : defaultMapResolution(scene.patches().size())),
-      m_geometry(sceneGeometry(scene)),
+      m_geometry(sceneGeometry(scene, options)),
       m_directions(directions ? std::move(directions) : std::make_unique<PcgSequence>(settings.seed)),
       m_rasterRng(settings.seed, kRasterStream),
       m_engine(options.engine == BundleOptions::Engine::Exact ? makeExactEngine() : makePainterEngine()),
       m_eye(scene, m_geometry, options, settings.seed) {
+    if (options.direct == BundleOptions::Direct::Shadow) {
+        m_direct = std::make_unique<DirectLight>(scene, m_geometry, options, settings.seed);
+        if (!m_direct->active()) m_direct.reset();  // no emitter small enough: the pure method
+    }
     const size_t n = m_geometry.size();
     m_L.resize(n);
     m_I.resize(n);
     m_sums.assign(3 * size_t(m_eye.width()) * size_t(m_eye.height()), 0.0);
-    // L_0 = Le, known along the first pair ±d_1 only.
+    // L_0 = Le (transported part, plus the direct light D), known along the
+    // first pair ±d_1 only.
     m_d = uniformSphere(m_directions->next2D());
     PatchIncoming none;
     none.resize(n);
-    reflect(m_geometry, none, m_d, m_d, m_weight, m_options.twoWay, m_L);
+    if (m_direct) m_direct->patchDirect(m_d, 0, m_D);
+    reflect(m_geometry, none, m_d, m_d, m_weight, m_options.twoWay, m_L, m_direct ? &m_D : nullptr);
 }
 
 MapFrame BundleIteration::nextMapFrame() {
@@ -77,15 +92,20 @@ void BundleIteration::step(bool estimateImage) {
     // 4. Image estimate from I, before I is reflected away.
     if (estimateImage) {
         auto t0 = Clock::now();
-        m_eye.accumulate(m_I, m_d, m_weight, m_options.twoWay, m_estimates, m_sums);
+        m_eye.accumulate(m_I, m_d, m_weight, m_options.twoWay, m_estimates, m_sums, m_direct.get());
         ++m_estimates;
         m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
     }
 
-    // 3. Next direction, then reflect into it.
-    auto t1 = Clock::now();
+    // 3. Next direction, a fresh direct-light estimate toward it, then reflect into it.
     Vec3 next = uniformSphere(m_directions->next2D());
-    reflect(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, m_L);
+    if (m_direct) {
+        auto t2 = Clock::now();
+        m_direct->patchDirect(next, m_iterations + 1, m_D);
+        m_times.direct += std::chrono::duration<double>(Clock::now() - t2).count();
+    }
+    auto t1 = Clock::now();
+    reflect(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, m_L, m_direct ? &m_D : nullptr);
     m_d = next;
     m_times.reflection += std::chrono::duration<double>(Clock::now() - t1).count();
     ++m_iterations;
@@ -105,7 +125,8 @@ Film BundleIteration::image() const {
 double BundleIteration::bytesPerPatch() const {
     size_t n = m_geometry.size();
     if (n == 0) return 0;
-    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity()) *
+    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
+                    m_D.plus.capacity() + m_D.minus.capacity()) *
                    sizeof(Rgb);
     bytes += m_geometry.frames.capacity() * sizeof(Frame) + m_geometry.invArea.capacity() * sizeof(float) +
              m_geometry.material.capacity() * sizeof(uint32_t);

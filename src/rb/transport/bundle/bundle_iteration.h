@@ -5,6 +5,7 @@
 
 #include "rb/sampling/rng.h"
 #include "rb/transport/bundle/bundle.h"
+#include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/eye_estimate.h"
 #include "rb/transport/bundle/patch_state.h"
 #include "rb/transport/bundle/visibility_engine.h"
@@ -13,6 +14,10 @@
 #include <vector>
 
 namespace rb {
+
+/// The scene's materials as the bundle method evaluates them; with
+/// Direct::Shadow the shadow emitters' Le is not transported (BundleMaterial::transported).
+std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const BundleOptions& options);
 
 class BundleIteration {
 public:
@@ -40,6 +45,8 @@ public:
     const PatchGeometry& geometry() const { return m_geometry; }
     const BundleOptions& options() const { return m_options; }
     int mapResolution() const { return m_mapResolution; }
+    /// The shadow-ray direct light, or nullptr (Direct::Bundle, or no emitter small enough).
+    const DirectLight* directLight() const { return m_direct.get(); }
 
     const PhaseTimes& times() const { return m_times; }
     void resetTimes() { m_times = {}; }
@@ -64,6 +71,8 @@ private:
     Rng m_rasterRng;
     std::unique_ptr<VisibilityEngine> m_engine;
     EyeEstimator m_eye;
+    std::unique_ptr<DirectLight> m_direct;  ///< null unless some emitter is served by shadow rays
+    PatchRadiance m_D;                      ///< D_i(±d) of the current pair
 
     Vec3 m_d;
     PatchRadiance m_L;

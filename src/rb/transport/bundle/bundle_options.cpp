@@ -13,7 +13,9 @@ std::string BundleOptions::describe() const {
        << " map=" << (mapResolution > 0 ? std::to_string(mapResolution) : std::string("auto"))
        << " eye=" << (eye == EyeEstimate::Phong ? "phong" : "per-patch") << " eye-samples=" << eyeSamplesPerPixel
        << " eye-samples-per-iteration="
-       << (eyeSamplesPerIteration > 0 ? std::to_string(eyeSamplesPerIteration) : std::string("all"));
+       << (eyeSamplesPerIteration > 0 ? std::to_string(eyeSamplesPerIteration) : std::string("all"))
+       << " direct=" << (direct == Direct::Shadow ? "shadow" : "bundle");
+    if (direct == Direct::Shadow) os << " shadow-area-fraction=" << shadowAreaFraction;
     return os.str();
 }
 

@@ -3,6 +3,7 @@
 
 #include "rb/transport/bundle/bundle_iteration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -58,6 +59,58 @@ inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int l
         out.batches.push_back(batch);
     }
     return out;
+}
+
+/// Object of each pixel when all of its corner and centre rays hit the same
+/// object (edge pixels mix walls and are left out of the per-wall means).
+inline std::vector<int> pixelObjects(const Scene& scene) {
+    const Camera& cam = scene.camera();
+    std::vector<int> obj(size_t(cam.width()) * size_t(cam.height()), -1);
+    const Vec2 offsets[5] = {{0.5f, 0.5f}, {0.02f, 0.02f}, {0.98f, 0.02f}, {0.02f, 0.98f}, {0.98f, 0.98f}};
+    for (int y = 0; y < cam.height(); ++y)
+        for (int x = 0; x < cam.width(); ++x) {
+            int o = -2;
+            for (Vec2 off : offsets) {
+                auto hit = scene.rays().intersect(cam.generateRay({float(x) + off.x, float(y) + off.y}));
+                int here = hit ? int(scene.patch(hit->patch).object) : -1;
+                if (o == -2) o = here;
+                else if (o != here) o = -1;
+            }
+            obj[size_t(y) * size_t(cam.width()) + size_t(x)] = o;
+        }
+    return obj;
+}
+
+inline Film average(const std::vector<Film>& films, size_t from, size_t to) {
+    Film out(films[0].width(), films[0].height());
+    for (size_t p = 0; p < out.size(); ++p) {
+        Rgb s;
+        for (size_t k = from; k < to; ++k) s += films[k][p];
+        out[p] = s / float(to - from);
+    }
+    return out;
+}
+
+/// Mean of a wall's whole pixels over several independent chains.
+struct WallStats {
+    double mean = 0, standardError = 0;
+};
+/// Mean over a wall's pixels, and its standard error from the spread of the chains.
+inline WallStats wallStats(const std::vector<Film>& chains, const std::vector<int>& obj, int object) {
+    std::vector<double> m;
+    for (const Film& f : chains) {
+        double s = 0;
+        int n = 0;
+        for (size_t p = 0; p < obj.size(); ++p)
+            if (obj[p] == object) s += double(f[p].average()), ++n;
+        m.push_back(s / std::max(1, n));
+    }
+    WallStats w;
+    for (double x : m) w.mean += x / double(m.size());
+    double s2 = 0;
+    for (double x : m) s2 += (x - w.mean) * (x - w.mean);
+    w.standardError = std::sqrt(s2 / double(m.size() - 1) / double(m.size()));
+    return w;
 }
 
 }  // namespace rb::test

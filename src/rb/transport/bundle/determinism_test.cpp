@@ -32,10 +32,12 @@ TEST(Determinism, SameSeedGivesBitIdenticalImagesForAnyThreadCount) {
     lo.width = lo.height = 24;
     auto scene = loadScene("cornell-glossy", lo);
     for (auto engine : {BundleOptions::Engine::Exact, BundleOptions::Engine::Painter})
-        for (auto eye : {BundleOptions::EyeEstimate::Phong, BundleOptions::EyeEstimate::PerPatch}) {
+        for (auto eye : {BundleOptions::EyeEstimate::Phong, BundleOptions::EyeEstimate::PerPatch})
+        for (auto direct : {BundleOptions::Direct::Shadow, BundleOptions::Direct::Bundle}) {
             BundleOptions o;
             o.engine = engine;
             o.eye = eye;
+            o.direct = direct;
             Film one = render(*scene, o, 5, 1, 12);
             Film two = render(*scene, o, 5, 2, 12);
             Film again = render(*scene, o, 5, 2, 12);

@@ -18,6 +18,8 @@ constexpr int kRowsPerTask = 4;
 /// the same object and material and their normals differ by less than ~45°, so
 /// that smoothing does not blur across creases (box corners) or materials.
 constexpr float kSmoothCos = 0.7f;
+/// Stream of the eye NEE of (round, row task), apart from all other streams.
+constexpr uint64_t kEyeDirectStream = 0x2e1ull << 52;
 }  // namespace
 
 EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options,
@@ -129,7 +131,7 @@ void EyeEstimator::buildCornerNeighbours() {
 }
 
 void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
-                              std::vector<double>& sums) {
+                              std::vector<double>& sums, const DirectLight* direct) {
     const bool perPatch = m_options.eye == BundleOptions::EyeEstimate::PerPatch;
     if (perPatch) computePatchEye(incoming, d, weight, twoWay);
     const int W = m_items.width, H = m_items.height, S = m_items.samplesPerPixel;
@@ -141,10 +143,17 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                       [&](const tbb::blocked_range<int>& r) {
         for (int task = r.begin(); task != r.end(); ++task) {
             int y0 = task * kRowsPerTask, y1 = std::min(H, y0 + kRowsPerTask);
+            Rng rng(direct ? direct->seed() : 0, kEyeDirectStream + (uint64_t(round) << 20) + uint64_t(task));
             for (size_t p = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W); p < end; ++p) {
                 Rgb P;
                 for (int j = 0; j < k; ++j) {
                     const ItemSample& s = m_items.at((first + j) % S, p);
+                    if (direct) {
+                        // Sample index i of this pixel is visited for the v-th time.
+                        const int64_t flat = round * int64_t(k) + j;
+                        const uint64_t key = uint64_t((first + j) % S) * m_items.pixels() + p;
+                        P += direct->eyeDirect(s, eyeLightPoint(direct->seed(), key, flat / S), rng);
+                    }
                     if (!perPatch) {
                         P += phong(s, incoming, d, weight, twoWay);
                     } else if (s.patch == kNoPatch) {

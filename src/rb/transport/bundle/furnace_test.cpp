@@ -21,13 +21,17 @@ struct FurnaceCase {
     bool twoWay;
     BundleOptions::EyeEstimate eye = BundleOptions::EyeEstimate::Phong;
     int eyeSamplesPerIteration = 1;
+    /// Direct::Shadow with fraction 1 sends every emitter to the shadow rays.
+    BundleOptions::Direct direct = BundleOptions::Direct::Bundle;
+    float shadowAreaFraction = 0.2f;
 };
 
 std::string caseName(const FurnaceCase& c) {
     return std::string(c.engine == BundleOptions::Engine::Exact ? "exact" : "painter") +
            (c.twoWay ? " two-way" : " one-way") + " rho=" + std::to_string(c.albedo) +
            (c.eye == BundleOptions::EyeEstimate::Phong ? " phong" : " per-patch") + " spi=" +
-           std::to_string(c.eyeSamplesPerIteration);
+           std::to_string(c.eyeSamplesPerIteration) +
+           (c.direct == BundleOptions::Direct::Shadow ? " direct=shadow" : " direct=bundle");
 }
 
 void checkFurnace(const FurnaceCase& c) {
@@ -42,7 +46,12 @@ void checkFurnace(const FurnaceCase& c) {
     options.twoWay = c.twoWay;
     options.eye = c.eye;
     options.eyeSamplesPerIteration = c.eyeSamplesPerIteration;
+    options.direct = c.direct;
+    options.shadowAreaFraction = c.shadowAreaFraction;
     BundleIteration it(*scene, settings, options);
+    // Every patch emits (area fraction 1): shadow rays only when forced.
+    EXPECT_EQ(it.directLight() != nullptr,
+              c.direct == BundleOptions::Direct::Shadow && c.shadowAreaFraction >= 1.0f) << caseName(c);
 
     // Burn-in K and batches: correlation between iterations decays like ρ^k, so
     // batches of 40 (ρ^40 ≤ 1.4e-4) are independent for practical purposes.
@@ -85,11 +94,26 @@ TEST(Furnace, EyeEstimatesMatchLeOverOneMinusRho) {
     checkFurnace({0.5f, 0.5f, BundleOptions::Engine::Exact, true, BundleOptions::EyeEstimate::Phong, 0});
 }
 
+// Direct light by shadow rays with every patch an emitter: D is then the light
+// of the whole sphere, ρ Le, and the bundles must carry only the rest. Counting
+// Le twice would give (Le + ρ Le)/(1-ρ); dropping the emitters' reflected light,
+// Le(1+ρ). Both lie far outside the tolerance.
+TEST(Furnace, ShadowRayDirectLightMatchesLeOverOneMinusRho) {
+    const auto shadow = BundleOptions::Direct::Shadow;
+    const auto exact = BundleOptions::Engine::Exact;
+    checkFurnace({0.5f, 0.5f, exact, true, BundleOptions::EyeEstimate::Phong, 1, shadow, 1.0f});
+    checkFurnace({0.8f, 0.2f, exact, true, BundleOptions::EyeEstimate::Phong, 1, shadow, 1.0f});
+    checkFurnace({0.5f, 0.5f, exact, false, BundleOptions::EyeEstimate::Phong, 1, shadow, 1.0f});
+    checkFurnace({0.5f, 0.5f, exact, true, BundleOptions::EyeEstimate::PerPatch, 1, shadow, 1.0f});
+    // Default fraction: the furnace's emitter is large, so the bundles keep it.
+    checkFurnace({0.5f, 0.5f, exact, true, BundleOptions::EyeEstimate::Phong, 1, shadow, 0.2f});
+}
+
 TEST(BundleMaterial, DiffuseShortcutMatchesLambertEval) {
     auto lambert = makeLambert(Rgb(0.2f, 0.5f, 0.8f));
     ASSERT_TRUE(lambert->isDiffuse());
-    BundleMaterial fast{lambert.get(), Rgb(), true, lambert->eval({0, 0, 1}, {0, 0, 1})};
-    BundleMaterial slow{lambert.get(), Rgb(), false, Rgb()};
+    BundleMaterial fast{lambert.get(), Rgb(), true, lambert->eval({0, 0, 1}, {0, 0, 1}), Rgb()};
+    BundleMaterial slow{lambert.get(), Rgb(), false, Rgb(), Rgb()};
     Rng rng(3, 4);
     for (int i = 0; i < 1000; ++i) {
         Vec3 wi = uniformSphere(rng.next2D()), wo = uniformSphere(rng.next2D());

@@ -18,9 +18,12 @@ namespace rb {
 /// constant-f shortcut (no virtual call in the hot loops).
 struct BundleMaterial {
     const Bsdf* bsdf = nullptr;
-    Rgb emission;       ///< one-sided Le on the geometric-normal side
+    Rgb emission;       ///< one-sided Le on the geometric-normal side (what the eye sees)
     bool diffuse = false;
     Rgb diffuseF;       ///< f = ρ/π when diffuse
+    /// The part of Le the bundles transport: 0 for emitters served by shadow
+    /// rays (their once-reflected light is added explicitly, direct_light.h).
+    Rgb transported;
 };
 
 /// f(wi, wo) in a local frame. Opaque BSDFs are two-sided and zero across the
@@ -66,8 +69,9 @@ struct PhaseTimes {
     double raster = 0;      ///< projection, rasterization, per-line ordering
     double transfer = 0;    ///< gathering L along the lines into I
     double reflection = 0;  ///< L(±d') from I(±d)
-    double image = 0;       ///< the image estimate
-    double total() const { return raster + transfer + reflection + image; }
+    double image = 0;       ///< the image estimate (eye NEE included)
+    double direct = 0;      ///< the patches' shadow rays (Direct::Shadow)
+    double total() const { return raster + transfer + reflection + image + direct; }
 };
 
 }  // namespace rb

@@ -22,6 +22,10 @@
 // L_{n-1} is known only along ±d_n (it was made for that pair), which is all the
 // transfer along d_n reads; T*_n L_{n-1} is then evaluated for the next pair ±d'
 // (and for the eye), which is the paper's (T*(ω_m) L(ω_m))_i(ω_{m+1}).
+//
+// With Direct::Shadow (direct_light.h) the source term of the iterated equation
+// is Le_B + D instead of Le, D being a fresh unbiased estimate of T Le_S for
+// ±d' each iteration; the argument above holds unchanged for that source.
 
 #include "rb/transport/bundle/reflection.h"
 
@@ -32,7 +36,7 @@
 namespace rb {
 
 void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,
-             bool twoWay, PatchRadiance& radiance) {
+             bool twoWay, PatchRadiance& radiance, const PatchRadiance* direct) {
     const size_t n = geometry.size();
     radiance.plus.resize(n);
     radiance.minus.resize(n);
@@ -45,12 +49,14 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
             const Rgb& Ip = incoming.plus[i];
             const Rgb& Im = incoming.minus[i];
             // Le on the front (geometric normal, local +z) side only.
-            Rgb Lp = out.z > 0 ? m.emission : Rgb();
+            Rgb Lp = out.z > 0 ? m.transported : Rgb();
+            if (direct) Lp += direct->plus[i];
             Lp += weight * (evalBsdf(m, -in, out) * Im);
             if (twoWay) Lp += weight * (evalBsdf(m, in, out) * Ip);
             radiance.plus[i] = Lp;
             if (twoWay) {
-                Rgb Lm = out.z < 0 ? m.emission : Rgb();
+                Rgb Lm = out.z < 0 ? m.transported : Rgb();
+                if (direct) Lm += direct->minus[i];
                 Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
                 radiance.minus[i] = Lm;
             } else {

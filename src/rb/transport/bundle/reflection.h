@@ -7,10 +7,12 @@
 
 namespace rb {
 
-/// L_i(±d') = Le_i(±d') + w Σ_{ωi ∈ {+d,-d}} f_i(ωi, ±d') I_i(ωi), for every
-/// patch, in its geometric frame. One-way (twoWay = false) fills only L(+d').
+/// L_i(±d') = Le_i(±d') + D_i(±d') + w Σ_{ωi ∈ {+d,-d}} f_i(ωi, ±d') I_i(ωi),
+/// for every patch, in its geometric frame, with Le the transported part of the
+/// emission (BundleMaterial::transported) and D the shadow-ray direct light
+/// toward ±d' (nullptr = none). One-way (twoWay = false) fills only L(+d').
 void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,
-             bool twoWay, PatchRadiance& radiance);
+             bool twoWay, PatchRadiance& radiance, const PatchRadiance* direct = nullptr);
 
 /// The Monte Carlo weight w: 2π when both ±d are transferred (an undirected
 /// line; its axis has density 1/2π over the hemisphere of axes), 4π for one

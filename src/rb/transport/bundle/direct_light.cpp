@@ -1,0 +1,172 @@
+#include "rb/transport/bundle/direct_light.h"
+
+#include "rb/core/check.h"
+#include "rb/core/frame.h"
+#include "rb/geometry/ray_caster.h"
+#include "rb/sampling/warp.h"
+#include "rb/transport/bundle/visibility_engine.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rb {
+
+namespace {
+
+/// Stream of the patch NEE of (iteration, chunk); own high bits, so that it
+/// never meets the eye's, the item buffer's or the raster's streams.
+constexpr uint64_t kPatchDirectStream = 0x2d1ull << 52;
+
+/// Light-leak guard as in the path tracer: a direction counts only if it lies on
+/// the same side of the surface for the shading and the geometric normal.
+bool sidesAgree(Vec3 wWorld, Vec3 ng, float cosShading) { return dot(wWorld, ng) * cosShading > 0; }
+
+}  // namespace
+
+float powerHeuristic(float pdfThis, float pdfOther) {
+    float a = pdfThis * pdfThis, b = pdfOther * pdfOther;
+    return a + b > 0 ? a / (a + b) : 0.0f;
+}
+
+EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, float uPatch, Vec2 uPoint) {
+    EmitterConnection c;
+    c.sample = sampler.sample(uPatch, uPoint);
+    Vec3 toLight = c.sample.p - p;
+    c.dist2 = lengthSquared(toLight);
+    if (!(c.dist2 > 0) || !(c.sample.pdfA > 0)) return c;
+    c.wi = toLight / std::sqrt(c.dist2);
+    // One-sided emitters: only the front (geometric-normal) side emits.
+    float cosLight = -dot(c.wi, c.sample.n);
+    if (cosLight <= 0) return c;
+    c.Le = c.sample.Le;
+    // Area density to solid angle: pdfW = pdfA · d² / cos θ_light.
+    c.pdfW = c.sample.pdfA * c.dist2 / cosLight;
+    return c;
+}
+
+namespace {
+uint64_t splitMix64(uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+double toUnit(uint64_t x) { return double(x >> 11) * 0x1p-53; }
+}  // namespace
+
+Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit) {
+    // R3: α = (1/g, 1/g², 1/g³), g the plastic number (root of x⁴ = x + 1).
+    constexpr double g = 1.2207440846057594754;
+    constexpr double a1 = 1 / g, a2 = 1 / (g * g), a3 = 1 / (g * g * g);
+    uint64_t h = splitMix64(seed ^ splitMix64(key));
+    double o1 = toUnit(h), o2 = toUnit(splitMix64(h + 1)), o3 = toUnit(splitMix64(h + 2));
+    double k = double(visit);
+    auto frac = [](double x) { return float(std::min(x - std::floor(x), 0x1.fffffep-1)); };
+    return {frac(o1 + k * a1), frac(o2 + k * a2), frac(o3 + k * a3)};
+}
+
+std::vector<uint8_t> shadowMaterials(const Scene& scene, const BundleOptions& options) {
+    const auto& materials = scene.materials();
+    std::vector<uint8_t> out(materials.size(), 0);
+    if (options.direct != BundleOptions::Direct::Shadow) return out;
+    std::vector<double> area(materials.size(), 0.0);
+    double total = 0;
+    for (const Patch& p : scene.patches()) {
+        area[p.material] += double(p.area);
+        total += double(p.area);
+    }
+    for (size_t m = 0; m < materials.size(); ++m)
+        out[m] = materials[m].isEmitter() && area[m] > 0 && area[m] <= double(options.shadowAreaFraction) * total;
+    return out;
+}
+
+DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options,
+                         uint64_t seed)
+    : m_scene(scene), m_geometry(geometry), m_shadowMaterial(shadowMaterials(scene, options)), m_seed(seed) {
+    // The sampler sees only the shadow emitters: the others' emission is zeroed
+    // in its copy of the materials, so pdfA is 0 on them.
+    std::vector<Material> shadow = scene.materials();
+    for (size_t m = 0; m < shadow.size(); ++m)
+        if (!m_shadowMaterial[m]) shadow[m].emission = Rgb();
+    m_sampler = EmitterSampler(scene.patches(), shadow);
+}
+
+void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out) const {
+    const size_t n = m_geometry.size();
+    out.resize(n);
+    if (m_sampler.empty()) return;
+    const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t c = r.begin(); c != r.end(); ++c) {
+            Rng rng(m_seed, kPatchDirectStream + (uint64_t(iteration) << 20) + c);
+            const size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
+            for (size_t i = lo; i < hi; ++i) {
+                out.plus[i] = out.minus[i] = Rgb();
+                const Patch& patch = m_geometry.patches[i];
+                Vec3 x = patch.point(uniformTriangle(rng.next2D()));
+                EmitterConnection e = connectToEmitter(m_sampler, x, rng);
+                if (!e.valid()) continue;
+                const Frame& f = m_geometry.frames[i];
+                const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
+                Vec3 in = f.toLocal(e.wi), out1 = f.toLocal(d);
+                Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
+                if (fp.isBlack() && fm.isBlack()) continue;
+                if (m_scene.rays().occluded(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n))) continue;
+                // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA).
+                Rgb G = e.Le * (std::fabs(in.z) / e.pdfW);
+                out.plus[i] = fp * G;
+                out.minus[i] = fm * G;
+            }
+        }
+    }, tbb::simple_partitioner());
+}
+
+Rgb DirectLight::eyeDirect(const ItemSample& s, Vec3 uLight, Rng& rng) const {
+    if (s.patch == kNoPatch || m_sampler.empty()) return {};
+    const Patch& patch = m_scene.patch(s.patch);
+    const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
+    const Vec3 p = patch.point(s.bary);
+    const Frame frame(s.normal);
+    const Vec3 wo = frame.toLocal(s.toEye);
+    if (!sidesAgree(s.toEye, patch.ng, wo.z)) return {};
+    Rgb L;
+    // Next-event estimation. Diffuse BSDFs take it alone (weight 1): their
+    // cosine lobe would find the light less often than area sampling does.
+    EmitterConnection e = connectToEmitter(m_sampler, p, uLight.x, {uLight.y, uLight.z});
+    if (e.valid()) {
+        Vec3 wi = frame.toLocal(e.wi);
+        if (sidesAgree(e.wi, patch.ng, wi.z)) {
+            Rgb f = evalBsdf(m, wi, wo);
+            if (!f.isBlack() && !m_scene.rays().occluded(spawnRayTo(p, patch.ng, e.sample.p, e.sample.n))) {
+                float weight = m.diffuse ? 1.0f : powerHeuristic(e.pdfW, m.bsdf->pdfW(wi, wo));
+                L += e.Le * f * (std::fabs(wi.z) * weight / e.pdfW);
+            }
+        }
+    }
+    if (m.diffuse) return L;
+    // BSDF sampling: finds the highlights that area sampling misses on glossy lobes.
+    float uLobe = rng.next1D();
+    Vec2 uDir = rng.next2D();
+    std::optional<BsdfSample> bs = m.bsdf->sample(wo, uLobe, uDir);
+    if (!bs || !(bs->pdfW > 0) || bs->weight.isBlack()) return L;
+    Vec3 wi = frame.toWorld(bs->wi);
+    if (!sidesAgree(wi, patch.ng, bs->wi.z)) return L;
+    std::optional<Hit> hit = m_scene.rays().intersect(spawnRay(p, patch.ng, wi));
+    if (!hit || !shadowMaterial(m_scene.patch(hit->patch).material)) return L;
+    Rgb Le = m_scene.emitted(hit->patch, -wi);
+    if (Le.isBlack()) return L;
+    // The density NEE has for this point, measured from the unoffset p as in
+    // connectToEmitter, so the two weights of one light path sum to 1.
+    const Patch& light = m_scene.patch(hit->patch);
+    Vec3 q = light.point(hit->bary);
+    Vec3 toP = p - q;
+    float dist2 = lengthSquared(toP);
+    float cosLight = dot(toP, light.ng) / std::sqrt(dist2);
+    float pdfLight = cosLight > 0 ? m_sampler.pdfA(hit->patch) * dist2 / cosLight : 0.0f;
+    L += Le * bs->weight * powerHeuristic(bs->pdfW, pdfLight);
+    return L;
+}
+
+}  // namespace rb

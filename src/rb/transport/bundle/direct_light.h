@@ -1,0 +1,102 @@
+#pragma once
+// Direct light by shadow rays ("first shot"), indirect light by ray-bundles.
+//
+// Uniformly random global directions rarely find a small emitter (the Cornell
+// light covers < 2% of the floor's directions), so its direct light dominates
+// the noise of the pure method. As in Szirmay-Kalos' Incoming First-Shot and
+// Hermes et al. (VMV 2010), the light reflected once from the "shadow" emitters
+// S is computed explicitly and only the rest is left to stochastic iteration.
+// With Le = Le_S + Le_B (B: emitters left to the bundles) and L = Le + T L,
+//   L' := L − Le_S   solves   L' = Le_B + T Le_S + T L',
+// so the bundles transport L' (a patch of S sends only its reflected light and
+// Le_B), each iteration adds a fresh estimate D = T Le_S to the reflected
+// radiance, and the eye sees P = Le + (T Le_S)(x) + (bundle part from L'). No
+// term is counted twice and none is missing; the furnace test checks this with
+// every patch an emitter.
+
+#include "rb/sampling/rng.h"
+#include "rb/scene/emitters.h"
+#include "rb/transport/bundle/bundle.h"
+#include "rb/transport/bundle/item_buffer.h"
+#include "rb/transport/bundle/patch_state.h"
+
+#include <vector>
+
+namespace rb {
+
+/// One point on the emitters as seen from a surface point: the shared step of
+/// next-event estimation (the path tracer's sampleDirectLight does the same).
+struct EmitterConnection {
+    Vec3 wi;             ///< unit direction from the surface point to the emitter point
+    Rgb Le;              ///< radiance arriving along -wi (front side only)
+    float dist2 = 0;
+    float pdfW = 0;      ///< solid-angle density: pdfA · d² / cos θ_light
+    EmitterSample sample;
+    bool valid() const { return pdfW > 0; }
+};
+
+/// Samples a point on `sampler`'s emitters as seen from p and converts its area
+/// density to solid angle; invalid (pdfW = 0) when the point shows its back or
+/// coincides with p. Visibility is not tested (the caller traces the shadow ray
+/// only when the BSDF is nonzero).
+EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, float uPatch, Vec2 uPoint);
+inline EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, Rng& rng) {
+    float uPatch = rng.next1D();
+    Vec2 uPoint = rng.next2D();
+    return connectToEmitter(sampler, p, uPatch, uPoint);
+}
+
+/// The light-sample point of the `visit`-th evaluation of one item-buffer
+/// sample: point `visit` of the R3 rank-1 sequence (Roberts' generalised golden
+/// ratio), Cranley–Patterson rotated by an offset hashed from (seed, key). Each
+/// point alone is uniform on [0,1)³, so every estimate stays unbiased; over the
+/// visits of one sample the points are well spread on the light, so the direct
+/// light (penumbrae, the light's solid angle) converges faster than with
+/// independent points, at no cost.
+Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit);
+
+/// Power heuristic, β = 2 [Veach 1997, eq. 9.13].
+float powerHeuristic(float pdfThis, float pdfOther);
+
+/// Which emitters the shadow rays serve, and the two direct-light estimators.
+class DirectLight {
+public:
+    DirectLight(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options, uint64_t seed);
+
+    /// True when some emitter is served by shadow rays.
+    bool active() const { return !m_sampler.empty(); }
+    /// Per material: its emission is served by shadow rays (and not transported by the bundles).
+    bool shadowMaterial(uint32_t material) const { return m_shadowMaterial[material] != 0; }
+    const EmitterSampler& sampler() const { return m_sampler; }
+
+    /// D_i(±d) for every patch: one uniform point x on patch i, one point y on
+    /// the shadow emitters, one shadow ray:
+    ///   D_i(ωo) = f_i(ωl, ωo) Le |cos θ_i| cos θ_l / (|x−y|² pdfA(y)),
+    /// unbiased for the patch average of T Le_S (x has density 1/A_i). RNG per
+    /// (seed, iteration, chunk of kPatchChunk patches).
+    void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out) const;
+
+    /// (T Le_S) at the visible point of item sample s toward the eye: NEE on the
+    /// shadow emitters, and for non-diffuse BSDFs also one BSDF-sampled ray,
+    /// combined by the power heuristic. A BSDF ray that hits a non-shadow
+    /// surface adds nothing: that light is in the bundle part.
+    /// uLight: the NEE point (patch choice, point on it); rng: the BSDF sample.
+    Rgb eyeDirect(const ItemSample& s, Vec3 uLight, Rng& rng) const;
+
+    /// Stream base of the eye RNG: Rng(seed, eyeStream(round, task)).
+    uint64_t seed() const { return m_seed; }
+
+private:
+    const Scene& m_scene;
+    const PatchGeometry& m_geometry;
+    EmitterSampler m_sampler;
+    std::vector<uint8_t> m_shadowMaterial;
+    uint64_t m_seed;
+};
+
+/// Which materials' emission goes to shadow rays: with Direct::Shadow, emitting
+/// materials whose area is at most options.shadowAreaFraction of the scene's
+/// surface area; none with Direct::Bundle.
+std::vector<uint8_t> shadowMaterials(const Scene& scene, const BundleOptions& options);
+
+}  // namespace rb

@@ -1,0 +1,110 @@
+// The eye's shadow-ray direct light (direct_light.h) against the independent
+// path tracer limited to one bounce (maxDepth = 2: camera segment + one
+// segment to the light, i.e. Le + direct light): with the bundles' incoming
+// radiance set to zero, the eye estimate P = Le + (T Le_S)(x) is exactly that
+// quantity. Glossy box: NEE and BSDF sampling are combined by MIS, so a wrong
+// weight or pdf shows as a bias on the glossy floor and block.
+
+#include "rb/core/math.h"
+#include "rb/scene/loader.h"
+#include "rb/transport/bundle/bundle_test_util.h"
+#include "rb/transport/bundle/direct_light.h"
+#include "rb/transport/bundle/eye_estimate.h"
+#include "rb/transport/path_tracer/path_tracer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace rb {
+namespace {
+
+constexpr int kBatches = 6;        ///< independent batches (eye) / seeds (path tracer)
+constexpr int kRounds = 24;        ///< eye rounds per batch, 16 samples per pixel each
+constexpr int kPathSpp = 384;      ///< per seed, = kRounds × 16 points per pixel
+constexpr int kRes = 32;
+
+void checkEyeDirect(const std::string& sceneName) {
+    LoadOptions lo;
+    lo.width = lo.height = kRes;
+    lo.targetPatches = 2000;
+    auto scene = loadScene(sceneName, lo);
+    BundleOptions options;
+    options.eyeSamplesPerPixel = 16;
+    options.eyeSamplesPerIteration = 0;  // all 16 every round
+    PatchGeometry geometry = PatchGeometry::build(scene->patches());
+    geometry.materials = bundleMaterials(*scene, options);
+    PatchIncoming none;
+    none.resize(geometry.size());
+
+    std::vector<Film> eyeBatches, pathBatches;
+    const size_t pixels = size_t(kRes) * size_t(kRes);
+    for (int b = 0; b < kBatches; ++b) {
+        // A fresh item buffer per batch: its fixed jitter is a quadrature error
+        // of each pixel (large where a pixel spans two faces of a block), which
+        // only independent buffers put into the standard error.
+        DirectLight direct(*scene, geometry, options, uint64_t(10 + b));
+        ASSERT_TRUE(direct.active()) << "the Cornell light is small: shadow rays must serve it";
+        EyeEstimator eye(*scene, geometry, options, uint64_t(10 + b));
+        std::vector<double> sums(3 * pixels, 0.0);
+        for (int r = 0; r < kRounds; ++r) eye.accumulate(none, {0, 0, 1}, kTwoPi, true, r, sums, &direct);
+        Film f(kRes, kRes);
+        for (size_t p = 0; p < pixels; ++p)
+            for (int c = 0; c < 3; ++c) f[p][c] = float(sums[3 * p + c] / kRounds);
+        eyeBatches.push_back(f);
+
+        RenderSettings settings;
+        settings.seed = uint64_t(300 + b);
+        PathTracerOptions po;
+        po.maxDepth = 2;
+        auto pt = makePathTracer(*scene, settings, po);
+        for (int i = 0; i < kPathSpp; ++i) pt->iterate(i);
+        pathBatches.push_back(pt->image());
+    }
+
+    std::vector<int> obj = test::pixelObjects(*scene);
+    int walls = 0;
+    for (size_t o = 0; o < scene->objects().size(); ++o) {
+        int count = 0;
+        for (int x : obj) count += x == int(o);
+        if (count < 10) continue;  // too few whole pixels for a mean
+        ++walls;
+        test::WallStats we = test::wallStats(eyeBatches, obj, int(o)), wp = test::wallStats(pathBatches, obj, int(o));
+        double se = std::sqrt(we.standardError * we.standardError + wp.standardError * wp.standardError);
+        if (wp.mean == 0) {  // the ceiling does not see the light: no direct light at all
+            EXPECT_EQ(we.mean, 0.0) << sceneName << " " << scene->objects()[o].name;
+            continue;
+        }
+        std::printf("  %s %-12s %4d px  eye %.5f ± %.5f  path(depth 2) %.5f ± %.5f  (%+.2f%%)\n", sceneName.c_str(),
+                    scene->objects()[o].name.c_str(), count, we.mean, we.standardError, wp.mean, wp.standardError,
+                    100 * (we.mean / wp.mean - 1));
+        EXPECT_GT(se, 0.0);
+        // k = 4.5 with se from 6 batches per method (10 d.o.f. Welch): p ≈ 1e-3 per wall.
+        EXPECT_LE(std::fabs(we.mean - wp.mean), 4.5 * se) << sceneName << " " << scene->objects()[o].name;
+        // Power: dropping the direct light or doubling it must fail by far.
+        EXPECT_LT(4.5 * se, 0.25 * wp.mean) << sceneName << " " << scene->objects()[o].name;
+    }
+    EXPECT_GE(walls, 6);
+}
+
+TEST(EyeDirect, ShadowRaysMatchOneBouncePathTracerOnDiffuseBox) { checkEyeDirect("cornell"); }
+
+TEST(EyeDirect, ShadowRaysWithMisMatchOneBouncePathTracerOnGlossyBox) { checkEyeDirect("cornell-glossy"); }
+
+TEST(DirectLight, LargeEmittersStayOnTheBundles) {
+    LoadOptions lo;
+    lo.width = lo.height = 8;
+    auto scene = loadScene("furnace:albedo=0.5,emission=1", lo);
+    BundleOptions options;
+    EXPECT_EQ(shadowMaterials(*scene, options)[0], 0);  // area fraction 1 > 0.2
+    options.shadowAreaFraction = 1.0f;
+    bool any = false;
+    for (uint8_t s : shadowMaterials(*scene, options)) any = any || s;
+    EXPECT_TRUE(any);
+    options.direct = BundleOptions::Direct::Bundle;
+    for (uint8_t s : shadowMaterials(*scene, options)) EXPECT_EQ(s, 0);
+}
+
+}  // namespace
+}  // namespace rb
