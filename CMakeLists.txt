@@ -17,6 +17,12 @@ option(RB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 add_library(rb_warnings INTERFACE)
 target_compile_options(rb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wnon-virtual-dtor -Wdouble-promotion -Wno-missing-field-initializers)
+# GCC 12 reports std::string concatenation at -O2 as overlapping memcpy
+# (-Wrestrict false positive, GCC bug 105329); the warning is not actionable there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(rb_warnings INTERFACE -Wno-restrict)
+endif()
 if(RB_WERROR)
   target_compile_options(rb_warnings INTERFACE -Werror)
 endif()

@@ -153,7 +153,10 @@ std::string renderLogLogSvg(const LogLogPlot& plot) {
         svg += "<polyline clip-path=\"url(#plotArea)\" fill=\"none\" stroke=\"" + colour +
                "\" stroke-width=\"1.5\" points=\"" + pts + "\"/>\n";
     }
-    const double rowH = 18, legendW = 150;
+    // Wide enough for the longest label at ~7 units per 12-unit glyph.
+    size_t longest = 0;
+    for (const PlotSeries& ps : plot.series) longest = std::max(longest, ps.label.size());
+    const double rowH = 18, legendW = std::max(150.0, 40.0 + 7.0 * double(longest));
     const double lx = right - legendW - 8, ly = top + 8;
     if (!plot.series.empty())
         svg += "<rect x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" width=\"" + num(legendW) + "\" height=\"" +
