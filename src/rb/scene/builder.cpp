@@ -46,8 +46,10 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
     float maxEdge = options.maxPatchEdge > 0 ? options.maxPatchEdge : 0.0f;
     int target = options.targetPatches;
     if (target <= 0 && !(maxEdge > 0)) target = desc.render.patches;
-    // Only a scene modelled coarser than the method wants is refined by default.
-    if (target <= 0 && !(maxEdge > 0) && tris.size() < size_t(options.minimumPatches)) target = options.minimumPatches;
+    // Only a scene modelled far coarser than the method wants (under a quarter
+    // of it) is refined by default: the paper's 9.5k-patch room stays as modelled.
+    if (target <= 0 && !(maxEdge > 0) && 4 * tris.size() < size_t(options.minimumPatches))
+        target = options.minimumPatches;
     if (target > 0) {
         const float e = maxEdgeForTarget(tris, size_t(target));
         if (e > 0) maxEdge = maxEdge > 0 ? std::min(maxEdge, e) : e;

@@ -17,8 +17,8 @@ struct LoadOptions {
     /// Subdivide until no patch edge is longer than this, in scene units (0: off).
     float maxPatchEdge = 0;
     /// When neither of the above nor the scene's own render hints ask for a
-    /// tessellation, refine a scene of fewer input triangles to about this many
-    /// patches (0: off). The ray-bundle method sets it: its radiance is constant
+    /// tessellation, refine a scene modelled with fewer than a quarter of this
+    /// many triangles to about this many patches (0: off). The ray-bundle method sets it: its radiance is constant
     /// per patch, so the 32 triangles of the Cornell box as modelled are too few.
     int minimumPatches = 0;
     /// Override the camera's resolution (0: keep).

@@ -97,6 +97,20 @@ TEST(PaperScenes, PatchOptionSubdividesTheBuiltins) {
     EXPECT_LT(s->patches().size(), 21000u);
 }
 
+TEST(PaperScenes, MinimumPatchesRefinesOnlyFarCoarserScenes) {
+    LoadOptions o;
+    o.minimumPatches = 10000;
+    // The room is modelled near its paper count: left alone.
+    EXPECT_EQ(loadScene("room", o)->patches().size(), loadScene("room")->patches().size());
+    // The Cornell box's 32 triangles are refined to about the minimum.
+    size_t cornell = loadScene("cornell", o)->patches().size();
+    EXPECT_GT(cornell, 9500u);
+    EXPECT_LT(cornell, 10500u);
+    // An explicit target wins over the minimum.
+    o.targetPatches = 2000;
+    EXPECT_LT(loadScene("cornell", o)->patches().size(), 2100u);
+}
+
 // ---- bounds and emitted power as stated in docs/scenes.md (Φ = π Le A per emitter).
 
 TEST(PaperScenes, RoomBoundsAndPowerMatchTheDocs) {
