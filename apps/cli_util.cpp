@@ -110,7 +110,6 @@ void MethodFlags::resolve() {
     else if (direct == "bundle") options.bundle.direct = BundleOptions::Direct::Bundle;
     else throw InputError("--direct: unknown mode \"" + direct + "\" (available: shadow, bundle)");
     options.path.nee = !noNee;
-    settings.maxDepth = options.path.maxDepth;
 }
 
 }  // namespace rb::cli

@@ -8,7 +8,6 @@ std::string RenderSettings::describe() const {
     std::ostringstream os;
     os << "method=" << method << " iterations=" << iterations << " time=" << timeSeconds << "s seed=" << seed
        << " threads=" << (threads > 0 ? std::to_string(threads) : std::string("all")) << " burn-in=" << burnIn;
-    if (maxDepth > 0) os << " max-depth=" << maxDepth;
     return os.str();
 }
 

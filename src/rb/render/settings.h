@@ -21,8 +21,6 @@ struct RenderSettings {
     /// Write the image every this many iterations / seconds (0 = only at the end).
     int64_t writeEveryIterations = 0;
     double writeEverySeconds = 0;
-    /// Path tracer: maximum path length (0 = unlimited, Russian roulette ends paths).
-    int maxDepth = 0;
 
     std::string describe() const;
 };

@@ -5,6 +5,7 @@
 #include "rb/sampling/warp.h"
 #include "rb/scene/scene.h"
 
+#include <cmath>
 #include <algorithm>
 
 namespace rb {
@@ -75,6 +76,22 @@ EmitterSample EmitterSampler::sample(float u1, Vec2 u2) const {
 
 float EmitterSampler::pdfA(uint32_t patch) const {
     return patch < m_pdfAByPatch.size() ? m_pdfAByPatch[patch] : 0.0f;
+}
+
+EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, float uPatch, Vec2 uPoint) {
+    EmitterConnection c;
+    c.sample = sampler.sample(uPatch, uPoint);
+    Vec3 toLight = c.sample.p - p;
+    c.dist2 = lengthSquared(toLight);
+    if (!(c.dist2 > 0) || !(c.sample.pdfA > 0)) return c;
+    c.wi = toLight / std::sqrt(c.dist2);
+    // One-sided emitters: only the front (geometric-normal) side emits.
+    float cosLight = -dot(c.wi, c.sample.n);
+    if (cosLight <= 0) return c;
+    c.Le = c.sample.Le;
+    // Area density to solid angle: pdfW = pdfA · d² / cos θ_light.
+    c.pdfW = c.sample.pdfA * c.dist2 / cosLight;
+    return c;
 }
 
 }  // namespace rb

@@ -5,6 +5,7 @@
 #include "rb/core/rgb.h"
 #include "rb/core/vec.h"
 #include "rb/geometry/patch.h"
+#include "rb/sampling/rng.h"
 
 #include <cstdint>
 #include <vector>
@@ -43,5 +44,27 @@ private:
     std::vector<Rgb> m_Le;              // per m_patches entry
     Rgb m_totalPower;
 };
+
+/// One point on the emitters as seen from a surface point: the shared step of
+/// next-event estimation (the path tracer's and the ray-bundle method's).
+struct EmitterConnection {
+    Vec3 wi;             ///< unit direction from the surface point to the emitter point
+    Rgb Le;              ///< radiance arriving along -wi (front side only)
+    float dist2 = 0;
+    float pdfW = 0;      ///< solid-angle density: pdfA · d² / cos θ_light
+    EmitterSample sample;
+    bool valid() const { return pdfW > 0; }
+};
+
+/// Samples a point on `sampler`'s emitters as seen from p and converts its area
+/// density to solid angle; invalid (pdfW = 0) when the point shows its back or
+/// coincides with p. Visibility is not tested (the caller traces the shadow ray
+/// only when the BSDF is nonzero).
+EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, float uPatch, Vec2 uPoint);
+inline EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, Rng& rng) {
+    float uPatch = rng.next1D();
+    Vec2 uPoint = rng.next2D();
+    return connectToEmitter(sampler, p, uPatch, uPoint);
+}
 
 }  // namespace rb

@@ -25,27 +25,6 @@ bool sidesAgree(Vec3 wWorld, Vec3 ng, float cosShading) { return dot(wWorld, ng)
 
 }  // namespace
 
-float powerHeuristic(float pdfThis, float pdfOther) {
-    float a = pdfThis * pdfThis, b = pdfOther * pdfOther;
-    return a + b > 0 ? a / (a + b) : 0.0f;
-}
-
-EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, float uPatch, Vec2 uPoint) {
-    EmitterConnection c;
-    c.sample = sampler.sample(uPatch, uPoint);
-    Vec3 toLight = c.sample.p - p;
-    c.dist2 = lengthSquared(toLight);
-    if (!(c.dist2 > 0) || !(c.sample.pdfA > 0)) return c;
-    c.wi = toLight / std::sqrt(c.dist2);
-    // One-sided emitters: only the front (geometric-normal) side emits.
-    float cosLight = -dot(c.wi, c.sample.n);
-    if (cosLight <= 0) return c;
-    c.Le = c.sample.Le;
-    // Area density to solid angle: pdfW = pdfA · d² / cos θ_light.
-    c.pdfW = c.sample.pdfA * c.dist2 / cosLight;
-    return c;
-}
-
 namespace {
 uint64_t splitMix64(uint64_t x) {
     x += 0x9e3779b97f4a7c15ull;

@@ -20,31 +20,12 @@
 #include "rb/transport/bundle/item_buffer.h"
 #include "rb/transport/bundle/patch_state.h"
 
+#include "rb/sampling/mis.h"
+#include "rb/scene/emitters.h"
+
 #include <vector>
 
 namespace rb {
-
-/// One point on the emitters as seen from a surface point: the shared step of
-/// next-event estimation (the path tracer's sampleDirectLight does the same).
-struct EmitterConnection {
-    Vec3 wi;             ///< unit direction from the surface point to the emitter point
-    Rgb Le;              ///< radiance arriving along -wi (front side only)
-    float dist2 = 0;
-    float pdfW = 0;      ///< solid-angle density: pdfA · d² / cos θ_light
-    EmitterSample sample;
-    bool valid() const { return pdfW > 0; }
-};
-
-/// Samples a point on `sampler`'s emitters as seen from p and converts its area
-/// density to solid angle; invalid (pdfW = 0) when the point shows its back or
-/// coincides with p. Visibility is not tested (the caller traces the shadow ray
-/// only when the BSDF is nonzero).
-EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, float uPatch, Vec2 uPoint);
-inline EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, Rng& rng) {
-    float uPatch = rng.next1D();
-    Vec2 uPoint = rng.next2D();
-    return connectToEmitter(sampler, p, uPatch, uPoint);
-}
 
 /// The light-sample point of the `visit`-th evaluation of one item-buffer
 /// sample: point `visit` of the R3 rank-1 sequence (Roberts' generalised golden
@@ -55,8 +36,6 @@ inline EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p,
 /// independent points, at no cost.
 Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit);
 
-/// Power heuristic, β = 2 [Veach 1997, eq. 9.13].
-float powerHeuristic(float pdfThis, float pdfOther);
 
 /// Which emitters the shadow rays serve, and the two direct-light estimators.
 class DirectLight {

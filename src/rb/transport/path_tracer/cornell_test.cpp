@@ -91,14 +91,13 @@ TEST(CornellBox, PathTracerImageIsFinite) {
 
 // maxDepth counts segments: 1 is the camera ray alone, so only emitters seen
 // directly contribute, never more than their Le (box filter over the pixel).
-// Set through RenderSettings::maxDepth, which applies when options.maxDepth = 0.
 TEST(PathTracer, MaxDepthOneShowsOnlyDirectlyVisibleEmission) {
     auto scene = loadScene("cornell", LoadOptions{.width = kRes, .height = kRes});
     float maxLe = 0;
     for (const Material& m : scene->materials()) maxLe = std::max(maxLe, m.emission.maxComponent());
-    RenderSettings settings;
-    settings.maxDepth = 1;
-    auto integrator = makePathTracer(*scene, settings, PathTracerOptions{});
+    PathTracerOptions options;
+    options.maxDepth = 1;
+    auto integrator = makePathTracer(*scene, RenderSettings{}, options);
     for (int i = 0; i < 2; ++i) integrator->iterate(i);
     Film film = integrator->image();
     size_t lit = 0;

@@ -17,7 +17,6 @@ public:
     /// Tile edge in pixels. Tiles, not threads, own RNG streams [STYLE §13].
     static constexpr int kTileSize = 16;
 
-    /// `options.maxDepth` is used if nonzero, else settings.maxDepth.
     PathTracer(const Scene& scene, const RenderSettings& settings, const PathTracerOptions& options);
 
     void iterate(int64_t index) override;

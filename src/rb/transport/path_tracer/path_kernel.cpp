@@ -2,21 +2,13 @@
 
 #include "rb/core/frame.h"
 #include "rb/geometry/ray_caster.h"
+#include "rb/sampling/mis.h"
 
 #include <cmath>
 
 namespace rb {
 
 namespace {
-
-/// Power heuristic with β = 2 [Veach 1997, eq. 9.13], for one sample from each of
-/// two strategies. An infinite pdf (never produced here, BSDFs are not delta)
-/// takes the whole weight.
-float powerHeuristic(float pdfThis, float pdfOther) {
-    if (std::isinf(pdfThis)) return 1.0f;
-    float a = pdfThis * pdfThis, b = pdfOther * pdfOther;
-    return a + b > 0 ? a / (a + b) : 0.0f;
-}
 
 /// Shading frame at a hit point, with the geometric normal that decides sides.
 struct Vertex {
@@ -40,29 +32,20 @@ bool sidesAgree(Vec3 wWorld, Vec3 ng, float cosShading) {
 /// Next-event estimation at v: one point on the emitters, weighted by MIS against
 /// the BSDF sampling that could have found the same emitter point.
 Rgb sampleDirectLight(const Scene& scene, const Vertex& v, Vec3 woLocal, Rng& rng, PathStats& stats) {
-    float uPatch = rng.next1D();
-    Vec2 uPoint = rng.next2D();
-    EmitterSample es = scene.emitters().sample(uPatch, uPoint);
-    Vec3 toLight = es.p - v.p;
-    float dist2 = lengthSquared(toLight);
-    if (!(dist2 > 0) || !(es.pdfA > 0)) return {};
-    float dist = std::sqrt(dist2);
-    Vec3 wi = toLight / dist;
-    // One-sided emitters: only the front (geometric-normal) side emits.
-    float cosLight = -dot(wi, es.n);
-    if (cosLight <= 0) return {};
+    EmitterConnection c = connectToEmitter(scene.emitters(), v.p, rng);
+    if (!c.valid()) return {};
+    const Vec3 wi = c.wi;
     Vec3 wiLocal = v.frame.toLocal(wi);
     if (!sidesAgree(wi, v.ng, wiLocal.z)) return {};
     Rgb f = v.bsdf->eval(wiLocal, woLocal);
     if (f.isBlack()) return {};
     ++stats.rays;
     ++stats.shadowRays;
-    if (scene.rays().occluded(spawnRayTo(v.p, v.ng, es.p, es.n))) return {};
-    // Area density to solid angle: pdfW = pdfA · d² / |cos θ_light|.
-    float pdfLightW = es.pdfA * dist2 / cosLight;
+    if (scene.rays().occluded(spawnRayTo(v.p, v.ng, c.sample.p, c.sample.n))) return {};
+    const float pdfLightW = c.pdfW;
     float pdfBsdfW = v.bsdf->pdfW(wiLocal, woLocal);
     float weight = powerHeuristic(pdfLightW, pdfBsdfW);
-    return es.Le * f * (std::fabs(wiLocal.z) * weight / pdfLightW);
+    return c.Le * f * (std::fabs(wiLocal.z) * weight / pdfLightW);
 }
 
 }  // namespace

@@ -22,7 +22,6 @@ std::string PathTracerOptions::describe() const {
 
 PathTracer::PathTracer(const Scene& scene, const RenderSettings& settings, const PathTracerOptions& options)
     : m_scene(scene), m_options(options), m_seed(settings.seed) {
-    if (m_options.maxDepth == 0) m_options.maxDepth = settings.maxDepth;
     RB_CHECK(m_options.maxDepth >= 0 && m_options.rrStartDepth >= 0);
     m_width = scene.camera().width();
     m_height = scene.camera().height();

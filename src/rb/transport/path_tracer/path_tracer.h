@@ -27,7 +27,7 @@ struct PathTracerOptions {
 };
 
 /// One iteration = one sample per pixel over the whole image ("spp"). Uses
-/// settings.seed; options.maxDepth if nonzero, else settings.maxDepth. The
+/// settings.seed and options.maxDepth (0: unlimited). The
 /// scene must outlive the integrator. settings.burnIn is ignored: every pass is
 /// an unbiased estimate on its own, so discarding passes would only waste them.
 std::unique_ptr<Integrator> makePathTracer(const Scene& scene, const RenderSettings& settings,
