@@ -81,6 +81,9 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--eye-samples", options.bundle.eyeSamplesPerPixel, "bundle: item-buffer samples per pixel");
     app.add_option("--direct", direct, "bundle: direct light by shadow rays (shadow, default) or by the bundles "
                                        "alone (bundle, the paper's pure method)");
+    app.add_option("--scheme", scheme, "bundle: iteration scheme, normal (default), semi (diffuse scenes only) "
+                                       "or dstep");
+    app.add_option("--walk-length", options.bundle.walkLength, "bundle: D of --scheme dstep (default 8)");
     // Path tracer.
     app.add_option("--max-depth", options.path.maxDepth, "path: maximum path length (0 = Russian roulette only)");
     app.add_flag("--no-nee", noNee, "path: BSDF sampling only, no next-event estimation");
@@ -109,6 +112,11 @@ void MethodFlags::resolve() {
     if (direct == "shadow") options.bundle.direct = BundleOptions::Direct::Shadow;
     else if (direct == "bundle") options.bundle.direct = BundleOptions::Direct::Bundle;
     else throw InputError("--direct: unknown mode \"" + direct + "\" (available: shadow, bundle)");
+    options.bundle.scheme = parseScheme(scheme);
+    if (options.bundle.walkLength < 1 || options.bundle.walkLength > 1000000)
+        throw InputError("--walk-length: must be in [1, 1000000]");
+    if (options.bundle.scheme != BundleOptions::Scheme::Normal && settings.method != "bundle")
+        throw InputError("--scheme: " + scheme + " is implemented for --method bundle only, not " + settings.method);
     options.path.nee = !noNee;
 }
 

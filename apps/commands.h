@@ -40,6 +40,7 @@ struct ConvergeCommand {
     SceneFlags sceneFlags;
     MethodFlags methodFlags;
     std::string sequences = "pcg";
+    std::string schemes;  ///< empty: --scheme alone
     int64_t iterations = 1000;
     int64_t referenceIterations = 0;
     std::string reference, prefix = "converge";

@@ -6,10 +6,12 @@
 #include "rb/render/render_loop.h"
 #include "rb/sampling/sequences.h"
 #include "rb/transport/bundle/bundle.h"
+#include "rb/transport/bundle/semi_iteration.h"
 
 #include <tbb/global_control.h>
 
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -38,6 +40,8 @@ ConvergeCommand::ConvergeCommand(CLI::App& parent) {
     methodFlags.add(*app);
     app->add_option("--sequences", sequences, "Comma-separated: pcg, rand, drand48, halton, hammersley, pin, "
                                               "sobol-owen, halton-cp");
+    app->add_option("--schemes", schemes, "Comma-separated iteration schemes to compare (normal, semi, dstep): "
+                                          "one curve per sequence and scheme, labelled SEQUENCE/SCHEME (dstep: SEQUENCE/dstep:D)");
     app->add_option("--iterations", iterations, "Iterations per sequence");
     app->add_option("--reference", reference, "Reference EXR; default: a long pcg run (see --reference-iterations)");
     app->add_option("--reference-iterations", referenceIterations,
@@ -55,6 +59,25 @@ int ConvergeCommand::run() {
     std::vector<std::string> names = splitList(sequences);
     if (names.empty()) throw InputError("--sequences: give at least one sequence");
     for (const std::string& n : names) makeSequence(n, 0);  // InputError naming the valid ones
+    if (!schemes.empty() && app->count("--scheme") > 0) throw InputError("--schemes: give --scheme or --schemes, not both");
+    std::vector<std::string> schemeNames = schemes.empty() ? std::vector<std::string>{methodFlags.scheme}
+                                                           : splitList(schemes);
+    if (schemeNames.empty()) throw InputError("--schemes: give at least one scheme");
+    // One series per (sequence, scheme); the label alone names it in the CSV and the plot.
+    struct Series {
+        std::string sequence;
+        BundleOptions::Scheme scheme;
+    };
+    std::map<std::string, Series> series;
+    std::vector<std::string> labels;
+    for (const std::string& sequence : names)
+        for (const std::string& scheme : schemeNames) {
+            std::string label = sequence;
+            if (schemeNames.size() > 1) label += "/" + scheme;
+            if (schemeNames.size() > 1 && scheme == "dstep")
+                label += ":" + std::to_string(methodFlags.options.bundle.walkLength);
+            if (series.emplace(label, Series{sequence, parseScheme(scheme)}).second) labels.push_back(label);
+        }
     checkOutputPath("--output", prefix + ".csv", ".csv");
 
     std::optional<tbb::global_control> threadLimit;
@@ -63,7 +86,11 @@ int ConvergeCommand::run() {
     LoadOptions loadOptions = sceneFlags.loadOptions();
     loadOptions.minimumPatches = kBundleMinimumPatches;
     auto scene = loadScene(sceneFlags.scene, loadOptions);
-    const BundleOptions& bundle = methodFlags.options.bundle;
+    for (const auto& [label, s] : series)
+        if (s.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(*scene);  // before the reference run
+    // The reference is a long normal-iteration run whatever the schemes compared.
+    BundleOptions bundle = methodFlags.options.bundle;
+    bundle.scheme = BundleOptions::Scheme::Normal;
 
     Film ref;
     if (!reference.empty()) {
@@ -85,8 +112,11 @@ int ConvergeCommand::run() {
 
     ConvergenceOptions copt;
     copt.quiet = settings.quiet;
-    ConvergenceResult result = runConvergence(names, iterations, ref, [&](const std::string& name) {
-        return makeBundleIntegrator(*scene, settings, bundle, makeSequence(name, settings.seed));
+    ConvergenceResult result = runConvergence(labels, iterations, ref, [&](const std::string& label) {
+        const Series& s = series.at(label);
+        BundleOptions options = methodFlags.options.bundle;
+        options.scheme = s.scheme;
+        return makeBundleIntegrator(*scene, settings, options, makeSequence(s.sequence, settings.seed));
     }, copt);
     writeConvergenceCsv(prefix + ".csv", result);
     writeConvergenceSvg(prefix + ".svg", result, "Relative L1 error vs iterations: " + sceneFlags.scene);

@@ -152,6 +152,31 @@ TEST_F(CliTest, ConvergeWritesCsvWithOneRowPerScheduledPointAndAnSvg) {
     EXPECT_TRUE(fs::exists(prefix + "-reference.exr"));
 }
 
+TEST_F(CliTest, SchemeFlagsNameTheProblem) {
+    const std::string out = " -q -o " + (dir / "s.exr").string();
+    expectInputError("render furnace --resolution 8x8 --iterations 2 --scheme semi-iteration" + out,
+                     {"--scheme", "semi-iteration", "dstep"});
+    expectInputError("render cornell-glossy --resolution 8x8 --iterations 2 --scheme semi" + out,
+                     {"--scheme", "diffuse", "\""});
+    expectInputError("render furnace --resolution 8x8 --method path --iterations 2 --scheme dstep" + out,
+                     {"--scheme", "bundle"});
+    expectInputError("render furnace --resolution 8x8 --iterations 2 --scheme dstep --walk-length 0" + out,
+                     {"--walk-length"});
+    expectInputError("converge cornell-glossy --resolution 8x8 --iterations 2 --schemes normal,semi -o " +
+                         (dir / "c").string(), {"--scheme", "diffuse"});
+}
+
+TEST_F(CliTest, ConvergeComparesSchemesOnOnePlot) {
+    std::string prefix = (dir / "c").string();
+    RunResult r = runCli("converge furnace --resolution 8x8 --sequences pcg --schemes normal,semi,dstep "
+                         "--walk-length 2 --burn-in 4 --iterations 10 --reference-iterations 20 -q -o " + prefix);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream csv(prefix + ".csv");
+    std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+    for (const char* label : {"\npcg/normal,", "\npcg/semi,", "\npcg/dstep:2,"})
+        EXPECT_NE(text.find(label), std::string::npos) << label << " in\n" << text;
+}
+
 TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {
     std::string csv = write("t.csv", "method,seconds,rel_l1\na,1,0.5\na,10,0.1\nb,1,0.4\nb,10,0.2\n");
     expectInputError("plot " + csv + " --x seconds --y l1 --group method -o " + (dir / "p.svg").string(),

@@ -53,9 +53,24 @@ struct BundleOptions {
     /// bundle estimate is nearly as good as a shadow ray and the emitted power is
     /// everywhere, while a small light (Cornell: a ≈ 0.01) needs the shadow rays.
     float shadowAreaFraction = 0.2f;
+    /// How the iterations are combined [SK98 §2.1; DESIGN §1; docs/algorithms.md].
+    /// Normal: L_n = Le + T*_n L_{n-1}, the image is the average of the n estimates.
+    /// Semi: the radiance carried on is itself the running average,
+    ///   L_n = α_n (Le + T*_n L_{n-1}) + (1-α_n) L_{n-1}, α_n = 1/n; it needs the
+    ///   complete radiance, which is finite (one value per patch side) only when
+    ///   every material is diffuse (semi_iteration.h).
+    /// DStep: walks of walkLength iterations; Le enters only at a walk's start,
+    ///   together with the last bounce of the previous walk [SK98 eq. 23].
+    enum class Scheme { Normal, Semi, DStep } scheme = Scheme::Normal;
+    /// D of Scheme::DStep (D = 1 is normal iteration).
+    int walkLength = 8;
 
     std::string describe() const;
 };
+
+/// "normal", "semi" or "dstep"; InputError naming the valid ones otherwise.
+BundleOptions::Scheme parseScheme(const std::string& name);
+std::string schemeName(BundleOptions::Scheme scheme);
 
 /// N for a scene of `patches` patches: clamp(round(4·√patches), 128, 1024), i.e.
 /// 16 map pixels per patch over the map's square (≈ 512 at 16k patches). The

@@ -1,6 +1,7 @@
 #include "rb/transport/bundle/bundle_iteration.h"
 
 #include "rb/core/check.h"
+#include "rb/core/error.h"
 #include "rb/sampling/warp.h"
 #include "rb/transport/bundle/reflection.h"
 
@@ -63,7 +64,11 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
         m_direct = std::make_unique<DirectLight>(scene, m_geometry, options, settings.seed);
         if (!m_direct->active()) m_direct.reset();  // no emitter small enough: the pure method
     }
+    if (options.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(scene);
+    if (options.scheme == BundleOptions::Scheme::DStep && options.walkLength < 1)
+        throw InputError("--walk-length: D-step iteration needs D >= 1, got " + std::to_string(options.walkLength));
     const size_t n = m_geometry.size();
+    if (options.scheme == BundleOptions::Scheme::Semi) m_average.resize(n);
     m_L.resize(n);
     m_I.resize(n);
     m_sums.assign(3 * size_t(m_eye.width()) * size_t(m_eye.height()), 0.0);
@@ -89,23 +94,43 @@ void BundleIteration::step(bool estimateImage) {
     TransferJob job{m_geometry, map, m_L, m_scene.environment(), m_options.twoWay};
     m_engine->transfer(job, m_I, m_times);
 
+    // D-step: iteration k of a walk (k = 0 at its start) transports
+    // T*_k...T*_1 (Le + C), and the walk's estimate is M Le plus the D bundle
+    // terms, against one full estimate per iteration in normal iteration. Adding
+    // M Le (the eye's emission and direct light) every iteration and D times the
+    // bundle term, and averaging over iterations, gives the average over walks
+    // [SK98 eq. 23] with D emission samples per walk instead of one.
+    const bool dstep = m_options.scheme == BundleOptions::Scheme::DStep;
+    const int64_t D = dstep ? m_options.walkLength : 1;
+    const bool walkStart = m_iterations % D == 0;
+    if (dstep && m_estimates == 0 && !walkStart) estimateImage = false;
+
     // 4. Image estimate from I, before I is reflected away.
     if (estimateImage) {
         auto t0 = Clock::now();
-        m_eye.accumulate(m_I, m_d, m_weight, m_options.twoWay, m_estimates, m_sums, m_direct.get());
+        m_eye.accumulate(m_I, m_d, float(D) * m_weight, m_options.twoWay, m_estimates, m_sums, m_direct.get());
         ++m_estimates;
         m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
     }
 
     // 3. Next direction, a fresh direct-light estimate toward it, then reflect into it.
+    // The source Le + D enters every iteration, or with D-step where the next walk starts.
     Vec3 next = uniformSphere(m_directions->next2D());
-    if (m_direct) {
+    const bool withSource = (m_iterations + 1) % D == 0;
+    if (m_direct && withSource) {
         auto t2 = Clock::now();
         m_direct->patchDirect(next, m_iterations + 1, m_D);
         m_times.direct += std::chrono::duration<double>(Clock::now() - t2).count();
     }
     auto t1 = Clock::now();
-    reflect(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, m_L, m_direct ? &m_D : nullptr);
+    const PatchRadiance* direct = m_direct ? &m_D : nullptr;
+    if (m_options.scheme == BundleOptions::Scheme::Semi) {
+        // α_n = 1/n over the estimated iterations; 1 (normal iteration) during burn-in.
+        const float alpha = estimateImage ? 1.0f / float(m_estimates) : 1.0f;
+        semiIterate(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, direct, alpha, m_average, m_L);
+    } else {
+        reflect(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, m_L, direct, withSource);
+    }
     m_d = next;
     m_times.reflection += std::chrono::duration<double>(Clock::now() - t1).count();
     ++m_iterations;
@@ -126,7 +151,8 @@ double BundleIteration::bytesPerPatch() const {
     size_t n = m_geometry.size();
     if (n == 0) return 0;
     size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
-                    m_D.plus.capacity() + m_D.minus.capacity()) *
+                    m_D.plus.capacity() + m_D.minus.capacity() + m_average.front.capacity() +
+                    m_average.back.capacity()) *
                    sizeof(Rgb);
     bytes += m_geometry.frames.capacity() * sizeof(Frame) + m_geometry.invArea.capacity() * sizeof(float) +
              m_geometry.material.capacity() * sizeof(uint32_t);

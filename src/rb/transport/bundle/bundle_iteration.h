@@ -8,6 +8,7 @@
 #include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/eye_estimate.h"
 #include "rb/transport/bundle/patch_state.h"
+#include "rb/transport/bundle/semi_iteration.h"
 #include "rb/transport/bundle/visibility_engine.h"
 
 #include <memory>
@@ -28,6 +29,11 @@ public:
     /// One iteration along the current d: transfer L(±d) into I(±d); if
     /// `estimateImage`, add the image estimate from I to the running sum; draw
     /// d' and reflect I into L(±d'). [SK98 §5, the algorithm box]
+    /// The scheme (BundleOptions::scheme) decides what is carried into L(±d'):
+    /// semi-iteration averages it over the estimated iterations (α = 1 before
+    /// the first estimate, so burn-in iterations are normal ones); D-step adds
+    /// the source only at walk starts and, so that burn-in never cuts a walk,
+    /// starts estimating at the first walk start at or after the first request.
     void step(bool estimateImage);
 
     /// The average of the image estimates so far (black before the first).
@@ -73,6 +79,7 @@ private:
     EyeEstimator m_eye;
     std::unique_ptr<DirectLight> m_direct;  ///< null unless some emitter is served by shadow rays
     PatchRadiance m_D;                      ///< D_i(±d) of the current pair
+    SideRadiance m_average;                 ///< Scheme::Semi: the running average L_n, per side
 
     Vec3 m_d;
     PatchRadiance m_L;

@@ -1,5 +1,7 @@
 #include "rb/transport/bundle/bundle.h"
 
+#include "rb/core/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -16,7 +18,25 @@ std::string BundleOptions::describe() const {
        << (eyeSamplesPerIteration > 0 ? std::to_string(eyeSamplesPerIteration) : std::string("all"))
        << " direct=" << (direct == Direct::Shadow ? "shadow" : "bundle");
     if (direct == Direct::Shadow) os << " shadow-area-fraction=" << shadowAreaFraction;
+    os << " scheme=" << schemeName(scheme);
+    if (scheme == Scheme::DStep) os << " walk-length=" << walkLength;
     return os.str();
+}
+
+BundleOptions::Scheme parseScheme(const std::string& name) {
+    if (name == "normal") return BundleOptions::Scheme::Normal;
+    if (name == "semi") return BundleOptions::Scheme::Semi;
+    if (name == "dstep") return BundleOptions::Scheme::DStep;
+    throw InputError("--scheme: unknown scheme \"" + name + "\" (available: normal, semi, dstep)");
+}
+
+std::string schemeName(BundleOptions::Scheme scheme) {
+    switch (scheme) {
+        case BundleOptions::Scheme::Normal: return "normal";
+        case BundleOptions::Scheme::Semi: return "semi";
+        case BundleOptions::Scheme::DStep: return "dstep";
+    }
+    return "?";
 }
 
 int defaultMapResolution(size_t patches) {

@@ -61,6 +61,18 @@ inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int l
     return out;
 }
 
+/// An independent chain: `burnIn` iterations unestimated, then on until
+/// `estimated` estimates are in (D-step defers its first estimate to a walk
+/// start); returns the image.
+inline Film runChain(const Scene& scene, const BundleOptions& options, uint64_t seed, int burnIn, int estimated) {
+    RenderSettings settings;
+    settings.seed = seed;
+    BundleIteration it(scene, settings, options);
+    for (int i = 0; i < burnIn; ++i) it.step(false);
+    while (it.estimates() < estimated) it.step(true);
+    return it.image();
+}
+
 /// Object of each pixel when all of its corner and centre rays hit the same
 /// object (edge pixels mix walls and are left out of the per-wall means).
 inline std::vector<int> pixelObjects(const Scene& scene) {

@@ -36,8 +36,9 @@
 namespace rb {
 
 void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,
-             bool twoWay, PatchRadiance& radiance, const PatchRadiance* direct) {
+             bool twoWay, PatchRadiance& radiance, const PatchRadiance* direct, bool withSource) {
     const size_t n = geometry.size();
+    if (!withSource) direct = nullptr;
     radiance.plus.resize(n);
     radiance.minus.resize(n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
@@ -49,13 +50,13 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
             const Rgb& Ip = incoming.plus[i];
             const Rgb& Im = incoming.minus[i];
             // Le on the front (geometric normal, local +z) side only.
-            Rgb Lp = out.z > 0 ? m.transported : Rgb();
+            Rgb Lp = withSource && out.z > 0 ? m.transported : Rgb();
             if (direct) Lp += direct->plus[i];
             Lp += weight * (evalBsdf(m, -in, out) * Im);
             if (twoWay) Lp += weight * (evalBsdf(m, in, out) * Ip);
             radiance.plus[i] = Lp;
             if (twoWay) {
-                Rgb Lm = out.z < 0 ? m.transported : Rgb();
+                Rgb Lm = withSource && out.z < 0 ? m.transported : Rgb();
                 if (direct) Lm += direct->minus[i];
                 Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
                 radiance.minus[i] = Lm;

@@ -11,8 +11,10 @@ namespace rb {
 /// for every patch, in its geometric frame, with Le the transported part of the
 /// emission (BundleMaterial::transported) and D the shadow-ray direct light
 /// toward ±d' (nullptr = none). One-way (twoWay = false) fills only L(+d').
+/// Without `withSource` the source Le + D is left out: D-step iteration adds it
+/// only where a walk starts.
 void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,
-             bool twoWay, PatchRadiance& radiance, const PatchRadiance* direct = nullptr);
+             bool twoWay, PatchRadiance& radiance, const PatchRadiance* direct = nullptr, bool withSource = true);
 
 /// The Monte Carlo weight w: 2π when both ±d are transferred (an undirected
 /// line; its axis has density 1/2π over the hemisphere of axes), 4π for one

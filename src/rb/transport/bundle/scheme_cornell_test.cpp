@@ -1,0 +1,93 @@
+// Semi- and D-step iteration on a diffuse scene [SK98 §2.1; DESIGN §1]: the
+// Cornell box, whose materials are all Lambertian, must come out as with normal
+// iteration, wall by wall, with the shadow-ray direct light on. The furnace
+// checks of the schemes are in scheme_test.cpp.
+
+#include "rb/scene/loader.h"
+#include "rb/testing/statistics.h"
+#include "rb/transport/bundle/bundle_test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace rb {
+namespace {
+
+using Scheme = BundleOptions::Scheme;
+
+TEST(Schemes, SemiAndDStepAgreeWithNormalIterationOnTheCornellBox) {
+    LoadOptions lo;
+    lo.width = lo.height = 32;
+    lo.targetPatches = 1500;
+    auto scene = loadScene("cornell", lo);
+    const std::vector<int> obj = test::pixelObjects(*scene);
+    int objects = 0;
+    for (int o : obj) objects = std::max(objects, o + 1);
+    // The pixels that see a whole non-emitting object: the light's own pixels
+    // are exact in every scheme and would hide the walls' noise in a pooled mean.
+    std::vector<uint8_t> emitter(size_t(objects), 0);
+    for (const Patch& p : scene->patches())
+        if (scene->materials()[p.material].isEmitter() && int(p.object) < objects) emitter[p.object] = 1;
+    std::vector<int> walls(obj.size(), -1);
+    for (size_t p = 0; p < obj.size(); ++p)
+        if (obj[p] >= 0 && !emitter[size_t(obj[p])]) walls[p] = 0;
+
+    const int chains = 16, K = 64, M = 256, D = 4;
+    auto options = [&](Scheme s) {
+        BundleOptions o;
+        o.scheme = s;
+        o.walkLength = D;
+        return o;
+    };
+    auto run = [&](Scheme s) {
+        std::vector<Film> films;
+        for (int c = 0; c < chains; ++c) films.push_back(test::runChain(*scene, options(s), 300 + c, K, M));
+        return films;
+    };
+    auto objectMean = [&](const Film& f, const std::vector<int>& ids, int object) {
+        double sum = 0;
+        int n = 0;
+        for (size_t p = 0; p < ids.size(); ++p)
+            if (ids[p] == object) sum += double(f[p].average()), ++n;
+        return n > 0 ? sum / n : 0.0;
+    };
+    // Chain c of every scheme has the same seed, hence the same directions and
+    // raster: the per-chain differences are paired, and their spread is the
+    // honest (and smaller) error of the difference of the means.
+    auto compare = [&](const std::vector<Film>& a, const std::vector<Film>& b, const std::vector<int>& ids,
+                       int object) {
+        std::vector<double> diff;
+        double base = 0;
+        for (int c = 0; c < chains; ++c) {
+            double ma = objectMean(a[size_t(c)], ids, object);
+            diff.push_back(objectMean(b[size_t(c)], ids, object) - ma);
+            base += ma / chains;
+        }
+        return std::make_pair(test::meanAndError(diff), base);
+    };
+    const std::vector<Film> normal = run(Scheme::Normal);
+    for (Scheme s : {Scheme::Semi, Scheme::DStep}) {
+        const std::vector<Film> other = run(s);
+        for (int object = 0; object < objects; ++object) {
+            auto [d, base] = compare(normal, other, obj, object);
+            if (emitter[size_t(object)] || !(base > 0)) continue;  // the light, or not seen whole by any pixel
+            // k = 5 standard errors (t with 15 d.o.f.: two-sided p ≈ 2e-4 per object).
+            EXPECT_NEAR(d.mean, 0.0, 5 * d.stdError) << schemeName(s) << " object " << object;
+            std::printf("%-6s object %d: normal %.4f  %s %+.2f%% ± %.2f%%\n", schemeName(s).c_str(), object, base,
+                        schemeName(s).c_str(), 100 * d.mean / base, 100 * d.stdError / base);
+        }
+        // All walls pooled, and the power of that comparison: it resolves 4%.
+        // (Semi-iteration's chains are the wider: a fluctuation of the first
+        // estimates after burn-in, when α = 1/n is large, stays in the carried
+        // average and reaches every later estimate through T*.)
+        auto [d, base] = compare(normal, other, walls, 0);
+        EXPECT_NEAR(d.mean, 0.0, 5 * d.stdError) << schemeName(s);
+        EXPECT_LT(5 * d.stdError, 0.04 * base) << schemeName(s);
+        std::printf("%-6s all walls: normal %.4f  %s %+.2f%% ± %.2f%%\n", schemeName(s).c_str(), base,
+                    schemeName(s).c_str(), 100 * d.mean / base, 100 * d.stdError / base);
+    }
+}
+
+}  // namespace
+}  // namespace rb
