@@ -7,6 +7,7 @@
 #include "rb/sampling/sequences.h"
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/semi_iteration.h"
+#include "rb/transport/light/light.h"
 
 #include <tbb/global_control.h>
 
@@ -34,8 +35,9 @@ std::vector<std::string> splitList(const std::string& list) {
 }  // namespace
 
 ConvergeCommand::ConvergeCommand(CLI::App& parent) {
-    app = parent.add_subcommand("converge", "Relative L1 error against iterations for several direction sequences "
-                                            "(the paper's Figure 7): writes PREFIX.csv and PREFIX.svg");
+    app = parent.add_subcommand("converge", "Relative L1 error against iterations for several sequences of "
+                                            "randomization points (the paper's Figure 7) or iteration schemes, with "
+                                            "--method bundle or light: writes PREFIX.csv and PREFIX.svg");
     sceneFlags.add(*app);
     methodFlags.add(*app);
     app->add_option("--sequences", sequences, "Comma-separated: pcg, rand, drand48, halton, hammersley, pin, "
@@ -52,8 +54,9 @@ ConvergeCommand::ConvergeCommand(CLI::App& parent) {
 int ConvergeCommand::run() {
     RenderSettings& settings = methodFlags.settings;
     methodFlags.resolve();
-    if (settings.method != "bundle")
-        throw InputError("--method: converge takes bundle only (the light methods do not draw from a sequence yet)");
+    const bool light = settings.method == "light";
+    if (settings.method != "bundle" && !light)
+        throw InputError("--method: converge takes bundle or light, not \"" + settings.method + "\"");
     if (iterations < 1) throw InputError("--iterations: must be >= 1");
     if (referenceIterations < 0) throw InputError("--reference-iterations: must be >= 0");
     std::vector<std::string> names = splitList(sequences);
@@ -63,6 +66,8 @@ int ConvergeCommand::run() {
     std::vector<std::string> schemeNames = schemes.empty() ? std::vector<std::string>{methodFlags.scheme}
                                                            : splitList(schemes);
     if (schemeNames.empty()) throw InputError("--schemes: give at least one scheme");
+    if (light && (schemeNames.size() > 1 || schemeNames[0] != "normal"))
+        throw InputError("--schemes: the iteration schemes are implemented for --method bundle only");
     // One series per (sequence, scheme); the label alone names it in the CSV and the plot.
     struct Series {
         std::string sequence;
@@ -84,7 +89,7 @@ int ConvergeCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
     LoadOptions loadOptions = sceneFlags.loadOptions();
-    loadOptions.minimumPatches = kBundleMinimumPatches;
+    if (!light) loadOptions.minimumPatches = kBundleMinimumPatches;
     auto scene = loadScene(sceneFlags.scene, loadOptions);
     for (const auto& [label, s] : series)
         if (s.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(*scene);  // before the reference run
@@ -100,8 +105,13 @@ int ConvergeCommand::run() {
         refSettings.iterations = referenceIterations > 0 ? referenceIterations : 16 * iterations;
         refSettings.timeSeconds = 0;
         if (!settings.quiet)
-            std::fprintf(stderr, "raybundle: reference: %lld pcg iterations\n", (long long)refSettings.iterations);
-        auto integrator = makeBundleIntegrator(*scene, refSettings, bundle, makeSequence("pcg", kReferenceSequenceSeed));
+            std::fprintf(stderr, "raybundle: reference: %lld %s iterations\n", (long long)refSettings.iterations,
+                         light ? "light (independent Rng chains)" : "pcg");
+        // light: the usual independent chains (Rng streams 0..63, none of them the
+        // pcg sequence's), which also run in parallel.
+        auto integrator = light ? makeSingleRayIntegrator(*scene, refSettings, methodFlags.options.light)
+                                : makeBundleIntegrator(*scene, refSettings, bundle,
+                                                       makeSequence("pcg", kReferenceSequenceSeed));
         RenderStats stats = runProgressive(*integrator, refSettings);
         ref = integrator->image();
         writeExr(prefix + "-reference.exr", ref);
@@ -114,6 +124,9 @@ int ConvergeCommand::run() {
     copt.quiet = settings.quiet;
     ConvergenceResult result = runConvergence(labels, iterations, ref, [&](const std::string& label) {
         const Series& s = series.at(label);
+        if (light)
+            return makeSingleRayIntegrator(*scene, settings, methodFlags.options.light,
+                                           makeSequence(s.sequence, settings.seed));
         BundleOptions options = methodFlags.options.bundle;
         options.scheme = s.scheme;
         return makeBundleIntegrator(*scene, settings, options, makeSequence(s.sequence, settings.seed));

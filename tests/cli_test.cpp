@@ -177,6 +177,19 @@ TEST_F(CliTest, ConvergeComparesSchemesOnOnePlot) {
         EXPECT_NE(text.find(label), std::string::npos) << label << " in\n" << text;
 }
 
+TEST_F(CliTest, ConvergeRunsTheLightMethodFromSequences) {
+    std::string prefix = (dir / "c").string();
+    RunResult r = runCli("converge furnace --method light --resolution 8x8 --sequences pcg,halton --iterations 10 "
+                         "--reference-iterations 20 -q -o " + prefix);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream csv(prefix + ".csv");
+    std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+    for (const char* label : {"\npcg,", "\nhalton,"}) EXPECT_NE(text.find(label), std::string::npos) << text;
+    expectInputError("converge furnace --method path --iterations 2 -o " + prefix, {"--method", "path"});
+    expectInputError("converge furnace --method light --schemes normal,dstep --iterations 2 -o " + prefix,
+                     {"--schemes", "bundle"});
+}
+
 TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {
     std::string csv = write("t.csv", "method,seconds,rel_l1\na,1,0.5\na,10,0.1\nb,1,0.4\nb,10,0.2\n");
     expectInputError("plot " + csv + " --x seconds --y l1 --group method -o " + (dir / "p.svg").string(),

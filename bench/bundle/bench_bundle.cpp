@@ -1,6 +1,6 @@
 // One ray-bundle iteration (transfer, image estimate, reflection) on the
 // tessellated Cornell box, 512² map and 512² image, per engine and thread count.
-//   bench_bundle --benchmark_filter=Cornell
+//   bench_bundle --benchmark_filter='scheme:[12]'   (the iteration schemes only)
 // Counters: ms per phase per iteration, iterations/s (wall clock).
 
 #include "rb/scene/loader.h"
@@ -28,7 +28,8 @@ const Scene& cornell(int patches) {
 }
 
 /// Args: target patches, threads, engine (0 exact, 1 painter), eye samples per iteration (0 = all 4),
-/// direct light (0 shadow rays, the default; 1 bundles only).
+/// direct light (0 shadow rays, the default; 1 bundles only), iteration scheme (0 normal, 1 semi,
+/// 2 dstep with D = 8).
 void BM_BundleIteration(benchmark::State& state) {
     const Scene& scene = cornell(int(state.range(0)));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(1)));
@@ -38,6 +39,10 @@ void BM_BundleIteration(benchmark::State& state) {
     options.engine = state.range(2) == 0 ? BundleOptions::Engine::Exact : BundleOptions::Engine::Painter;
     options.eyeSamplesPerIteration = int(state.range(3));
     options.direct = state.range(4) == 0 ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
+    const BundleOptions::Scheme schemes[] = {BundleOptions::Scheme::Normal, BundleOptions::Scheme::Semi,
+                                             BundleOptions::Scheme::DStep};
+    options.scheme = schemes[state.range(5)];
+    options.walkLength = 8;
     BundleIteration it(scene, settings, options);
     for (int i = 0; i < 3; ++i) it.step(true);  // warm the buffers
     it.resetTimes();
@@ -59,9 +64,10 @@ void BM_BundleIteration(benchmark::State& state) {
 }
 
 BENCHMARK(BM_BundleIteration)
-    ->ArgNames({"patches", "threads", "painter", "eyeSpi", "pureBundle"})
-    ->ArgsProduct({{10000, 50000}, {1, 2}, {0, 1}, {1}, {0, 1}})
-    ->Args({50000, 2, 0, 0, 0})
+    ->ArgNames({"patches", "threads", "painter", "eyeSpi", "pureBundle", "scheme"})
+    ->ArgsProduct({{10000, 50000}, {1, 2}, {0, 1}, {1}, {0, 1}, {0}})
+    ->Args({50000, 2, 0, 0, 0, 0})
+    ->ArgsProduct({{50000}, {2}, {0}, {1}, {0, 1}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);

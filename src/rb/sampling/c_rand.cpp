@@ -14,12 +14,10 @@ static unsigned foldSeed(uint64_t seed) { return unsigned(uint32_t(seed ^ (seed 
 
 CRandSequence::CRandSequence(uint64_t seed) { std::srand(foldSeed(seed)); }
 
-Vec2 CRandSequence::next2D() {
+void CRandSequence::next(std::span<float> out) {
     // RAND_MAX + 1 in double so the quotient stays below 1 [SK98 §6.1: "rand"].
     constexpr double kScale = 1.0 / (double(RAND_MAX) + 1.0);
-    const double u = double(std::rand()) * kScale;
-    const double v = double(std::rand()) * kScale;
-    return {toUnitFloat(u), toUnitFloat(v)};
+    for (float& x : out) x = toUnitFloat(double(std::rand()) * kScale);
 }
 
 }  // namespace rb

@@ -12,9 +12,8 @@ Drand48Sequence::Drand48Sequence(uint64_t seed) {
 
 double Drand48Sequence::next1D() { return erand48(m_state.data()); }
 
-Vec2 Drand48Sequence::next2D() {
-    const double u = next1D();
-    return {toUnitFloat(u), toUnitFloat(next1D())};
+void Drand48Sequence::next(std::span<float> out) {
+    for (float& x : out) x = toUnitFloat(next1D());
 }
 
 }  // namespace rb

@@ -22,10 +22,11 @@ double radicalInverse(uint32_t base, uint64_t index) {
     return std::min(double(reversed) * invBaseN, 0x1.fffffffffffffp-1);
 }
 
-Vec2 HaltonSequence::next2D() {
-    // Bases 2 and 3, index from 1 [SK98 §6.1: "QMC iteration (Halton)"].
+void HaltonSequence::next(std::span<float> out) {
+    // Bases 2, 3, 5, ..., index from 1 [SK98 §6.1: "QMC iteration (Halton)"].
+    RB_CHECK(out.size() <= kMaxDimensions);
     const uint64_t i = m_index++;
-    return {toUnitFloat(radicalInverse(2, i)), toUnitFloat(radicalInverse(3, i))};
+    for (size_t k = 0; k < out.size(); ++k) out[k] = toUnitFloat(radicalInverse(kHaltonBases[k], i));
 }
 
 }  // namespace rb

@@ -1,5 +1,6 @@
 #include "rb/sampling/sequences.h"
 
+#include "rb/core/check.h"
 #include "rb/sampling/rng.h"
 
 namespace rb {
@@ -7,8 +8,7 @@ namespace rb {
 HaltonCpSequence::HaltonCpSequence(uint64_t seed) {
     // Own stream so the offset is independent of any other use of the seed.
     Rng rng(seed, 0xc9);
-    const double ox = rng.next1Dd();
-    m_offset = {ox, rng.next1Dd()};
+    for (double& o : m_offset) o = rng.next1Dd();
 }
 
 static double rotate(double x, double offset) {
@@ -17,10 +17,11 @@ static double rotate(double x, double offset) {
     return y >= 1.0 ? y - 1.0 : y;
 }
 
-Vec2 HaltonCpSequence::next2D() {
+void HaltonCpSequence::next(std::span<float> out) {
+    RB_CHECK(out.size() <= kMaxDimensions);
     const uint64_t i = m_index++;
-    return {toUnitFloat(rotate(radicalInverse(2, i), m_offset[0])),
-            toUnitFloat(rotate(radicalInverse(3, i), m_offset[1]))};
+    for (size_t k = 0; k < out.size(); ++k)
+        out[k] = toUnitFloat(rotate(radicalInverse(kHaltonBases[k], i), m_offset[k]));
 }
 
 }  // namespace rb

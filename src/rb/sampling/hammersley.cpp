@@ -6,12 +6,14 @@ namespace rb {
 
 HammersleySequence::HammersleySequence(uint32_t m) : m_m(m) { RB_CHECK(m >= 1); }
 
-Vec2 HammersleySequence::next2D() {
-    // (i/m, Φ_2(i)), i cycling mod m: the first coordinate only increases
-    // within a cycle, the paper's explanation of its wrong result [SK98 §6.1].
+void HammersleySequence::next(std::span<float> out) {
+    // (i/m, Φ_2(i), Φ_3(i), ...), i cycling mod m: the first coordinate only
+    // increases within a cycle, the paper's explanation of its wrong result [SK98 §6.1].
+    RB_CHECK(!out.empty() && out.size() <= kMaxDimensions);
     const uint32_t i = m_index;
     m_index = (m_index + 1 == m_m) ? 0 : m_index + 1;
-    return {toUnitFloat(double(i) / double(m_m)), toUnitFloat(radicalInverse(2, i))};
+    out[0] = toUnitFloat(double(i) / double(m_m));
+    for (size_t k = 1; k < out.size(); ++k) out[k] = toUnitFloat(radicalInverse(kHaltonBases[k - 1], i));
 }
 
 }  // namespace rb

@@ -17,10 +17,9 @@ double PiFracSequence::next1D() {
     return m_q - std::floor(m_q);
 }
 
-Vec2 PiFracSequence::next2D() {
-    // Two successive values per 2-D point.
-    const double u = next1D();
-    return {toUnitFloat(u), toUnitFloat(next1D())};
+void PiFracSequence::next(std::span<float> out) {
+    // Successive values for successive coordinates.
+    for (float& x : out) x = toUnitFloat(next1D());
 }
 
 }  // namespace rb

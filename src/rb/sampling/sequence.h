@@ -1,29 +1,44 @@
 #pragma once
 // Source of randomization points for an iteration (DESIGN §4). Operator B draws
-// one 2-D point per iteration (the global direction). Sequences that are not
-// random (Halton, Hammersley, ...) implement the same interface.
+// one 2-D point per iteration (the global direction), operator A one 6-D point
+// per step (light_vertex.h). Sequences that are not random (Halton, Hammersley,
+// ...) implement the same interface.
 
 #include "rb/core/vec.h"
 #include "rb/sampling/rng.h"
 
 #include <memory>
+#include <span>
 #include <string>
 
 namespace rb {
 
 class PointSequence {
 public:
+    /// The most coordinates one point may have (operator A takes 6).
+    static constexpr size_t kMaxDimensions = 8;
+
     virtual ~PointSequence() = default;
-    /// The next point in [0,1)^2.
-    virtual Vec2 next2D() = 0;
+    /// The next point in [0,1)^n, n = out.size() in [1, kMaxDimensions]. Each
+    /// sequence defines its n-dimensional points so that n = 2 gives its 2-D
+    /// points (and the first coordinates of a longer point are a shorter one's).
+    virtual void next(std::span<float> out) = 0;
+    /// The next point in [0,1)^2, what operator B draws per iteration.
+    Vec2 next2D() {
+        float v[2];
+        next(v);
+        return {v[0], v[1]};
+    }
     virtual std::string name() const = 0;
 };
 
-/// The default: independent PCG32 points.
+/// The default: independent PCG32 values, one per coordinate.
 class PcgSequence final : public PointSequence {
 public:
     explicit PcgSequence(uint64_t seed) : m_rng(seed, 0x5e9) {}
-    Vec2 next2D() override { return m_rng.next2D(); }
+    void next(std::span<float> out) override {
+        for (float& x : out) x = m_rng.next1D();
+    }
     std::string name() const override { return "pcg"; }
 
 private:

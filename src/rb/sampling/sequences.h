@@ -4,7 +4,9 @@
 // drand48), 1-uniform low-discrepancy sequences (Halton, Hammersley), the
 // paper's frac(π^n) variant, and randomly scrambled low-discrepancy points
 // (Owen-scrambled Sobol, Cranley–Patterson rotated Halton). PCG (sequence.h)
-// is the default. All produce points in [0,1)^2 through PointSequence.
+// is the default. All produce points in [0,1)^n, n ≤ 8, through PointSequence:
+// pseudo-random ones as n successive values, low-discrepancy ones as the
+// n-dimensional point of the same index.
 
 #include "rb/sampling/sequence.h"
 
@@ -17,6 +19,9 @@
 namespace rb {
 
 // ---- building blocks (exposed for tests) ----------------------------------
+
+/// The first kMaxDimensions primes, the Halton bases of coordinates 0, 1, ...
+inline constexpr std::array<uint32_t, PointSequence::kMaxDimensions> kHaltonBases = {2, 3, 5, 7, 11, 13, 17, 19};
 
 /// Radical inverse Φ_b(index): the base-b digits of index mirrored about the
 /// radix point, in [0,1). Exact for base 2.
@@ -38,14 +43,14 @@ float toUnitFloat(double x);
 // ---- the sequences ---------------------------------------------------------
 
 /// C library rand(), seeded with srand(seed folded to 32 bits); each
-/// coordinate is rand() / (RAND_MAX + 1). rand() is GLOBAL state: two live
+/// coordinate is rand() / (RAND_MAX + 1), successive calls for successive coordinates. rand() is GLOBAL state: two live
 /// CRandSequence objects, or any other rand() caller, interleave. So a run
 /// with it is not thread-safe: draw only from the one driver thread, and
 /// only one such sequence at a time.
 class CRandSequence final : public PointSequence {
 public:
     explicit CRandSequence(uint64_t seed);
-    Vec2 next2D() override;
+    void next(std::span<float> out) override;
     std::string name() const override { return "rand"; }
 };
 
@@ -56,7 +61,7 @@ public:
 class Drand48Sequence final : public PointSequence {
 public:
     explicit Drand48Sequence(uint64_t seed);
-    Vec2 next2D() override;
+    void next(std::span<float> out) override;
     std::string name() const override { return "drand48"; }
     /// The next value alone, for tests.
     double next1D();
@@ -65,24 +70,25 @@ private:
     std::array<unsigned short, 3> m_state{};
 };
 
-/// Halton points (Φ_2(i), Φ_3(i)) for i = 1, 2, 3, ... Deterministic: the
-/// seed is not used (the paper's "QMC iteration (Halton)").
+/// Halton points (Φ_2(i), Φ_3(i), Φ_5(i), ...: the first n primes) for
+/// i = 1, 2, 3, ... Deterministic: the seed is not used (the paper's "QMC
+/// iteration (Halton)").
 class HaltonSequence final : public PointSequence {
 public:
     HaltonSequence() = default;
-    Vec2 next2D() override;
+    void next(std::span<float> out) override;
     std::string name() const override { return "halton"; }
 
 private:
     uint64_t m_index = 1;
 };
 
-/// Hammersley points (i/m, Φ_2(i)) for i = 0, 1, ..., m-1, then again from 0
-/// (the paper's m = 10000). Deterministic: no seed.
+/// Hammersley points (i/m, Φ_2(i), Φ_3(i), ...) for i = 0, 1, ..., m-1, then
+/// again from 0 (the paper's m = 10000). Deterministic: no seed.
 class HammersleySequence final : public PointSequence {
 public:
     explicit HammersleySequence(uint32_t m = 10000);
-    Vec2 next2D() override;
+    void next(std::span<float> out) override;
     std::string name() const override { return "hammersley"; }
 
 private:
@@ -92,7 +98,8 @@ private:
 
 /// The paper's numerically tamed frac(π^n) sequence [SK98 §6.1]:
 /// Q_n = ((π-2)·Q_{n-1}) mod 100000 in double, value u_n = frac(Q_n);
-/// point k is (u_{2k+1}, u_{2k+2}), two successive values. Q_0 = π + (seed mod
+/// a point of n coordinates is n successive values (2-D point k is
+/// (u_{2k+1}, u_{2k+2})). Q_0 = π + (seed mod
 /// 100000). Because π-2 ≈ 1.14, Q grows from Q_0 for ≈ 78 steps before the mod
 /// first wraps, and successive values are strongly correlated in that
 /// start-up; rounding errors grow by 1.14 per step, so after a few hundred
@@ -101,7 +108,7 @@ private:
 class PiFracSequence final : public PointSequence {
 public:
     explicit PiFracSequence(uint64_t seed);
-    Vec2 next2D() override;
+    void next(std::span<float> out) override;
     std::string name() const override { return "pin"; }
     /// The next value alone, for tests.
     double next1D();
@@ -113,33 +120,38 @@ private:
 /// 2-D Sobol points (dimension 0 and 1) in index order 0, 1, 2, ..., each
 /// dimension Owen-scrambled with its own seed drawn from `seed`. Owen
 /// scrambling keeps the (0,m,2)-net property of every first 2^m points. The
-/// index is not shuffled: one run uses one sequence, so nothing needs
-/// decorrelating.
+/// index of the first pair is not shuffled: one run uses one sequence, so
+/// nothing needs decorrelating. Coordinates 2k, 2k+1 (k ≥ 1) come from another
+/// such 2-D set whose index is Owen-scrambled too, with seeds of its own
+/// (Burley 2020's padding): each pair is a (0,m,2)-net on every power-of-two
+/// prefix, and the pairs are independent of each other.
 class SobolOwenSequence final : public PointSequence {
 public:
     explicit SobolOwenSequence(uint64_t seed);
-    Vec2 next2D() override;
+    void next(std::span<float> out) override;
     std::string name() const override { return "sobol-owen"; }
     /// The two per-dimension scramble seeds, for tests.
-    std::array<uint32_t, 2> scrambleSeeds() const { return m_seeds; }
+    std::array<uint32_t, 2> scrambleSeeds() const { return {m_seeds[0], m_seeds[1]}; }
 
 private:
-    std::array<uint32_t, 2> m_seeds{};
+    /// Per pair k: the x and y scramble seeds (2k, 2k+1); for k ≥ 1 also the index shuffle (at kPairs·2 + k).
+    static constexpr size_t kPairs = kMaxDimensions / 2;
+    std::array<uint32_t, 3 * kPairs> m_seeds{};
     uint32_t m_index = 0;
 };
 
 /// Halton (as HaltonSequence) plus a random offset from the seed, mod 1
-/// (Cranley–Patterson rotation).
+/// (Cranley–Patterson rotation), one offset per coordinate.
 class HaltonCpSequence final : public PointSequence {
 public:
     explicit HaltonCpSequence(uint64_t seed);
-    Vec2 next2D() override;
+    void next(std::span<float> out) override;
     std::string name() const override { return "halton-cp"; }
     /// The offset added to every point, for tests.
-    std::array<double, 2> offset() const { return m_offset; }
+    std::array<double, 2> offset() const { return {m_offset[0], m_offset[1]}; }
 
 private:
-    std::array<double, 2> m_offset{};
+    std::array<double, kMaxDimensions> m_offset{};
     uint64_t m_index = 1;
 };
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -183,6 +185,84 @@ TEST(OwenScramble, SobolOwenSequenceIsScrambledSobolWithItsSeeds) {
         Vec2 p = seq.next2D();
         EXPECT_EQ(double(p.x), double(owenScramble(sobolDim0(i), s[0]) >> 8) * 0x1p-24);
         EXPECT_EQ(double(p.y), double(owenScramble(sobolDim1(i), s[1]) >> 8) * 0x1p-24);
+    }
+}
+
+// ---- points of more than two coordinates (operator A draws 6) -------------
+
+TEST(Sequences, HaltonAndHammersleyHigherCoordinatesAreRadicalInversesInTheNextPrimes) {
+    HaltonSequence halton;
+    float p[6];
+    halton.next(p);  // i = 1: Φ_b(1) = 1/b
+    const double first[6] = {1 / 2.0, 1 / 3.0, 1 / 5.0, 1 / 7.0, 1 / 11.0, 1 / 13.0};
+    for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(p[k], float(first[k])) << k;
+    halton.next(p);  // i = 2: Φ_2(2) = 1/4, Φ_b(2) = 2/b otherwise
+    const double second[6] = {1 / 4.0, 2 / 3.0, 2 / 5.0, 2 / 7.0, 2 / 11.0, 2 / 13.0};
+    for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(p[k], float(second[k])) << k;
+
+    HammersleySequence hammersley(10);
+    float q[4];
+    hammersley.next(q);  // i = 0
+    for (float x : q) EXPECT_EQ(x, 0.0f);
+    hammersley.next(q);  // i = 1: (1/m, Φ_2, Φ_3, Φ_5)
+    EXPECT_FLOAT_EQ(q[0], 0.1f);
+    EXPECT_FLOAT_EQ(q[1], 0.5f);
+    EXPECT_FLOAT_EQ(q[2], float(1 / 3.0));
+    EXPECT_FLOAT_EQ(q[3], 0.2f);
+}
+
+TEST(Sequences, HaltonCpRotatesEveryCoordinate) {
+    HaltonCpSequence cp(11);
+    HaltonSequence halton;
+    // The offsets come from Rng(seed, 0xc9) in coordinate order.
+    Rng rng(11, 0xc9);
+    double offset[6];
+    for (double& o : offset) o = rng.next1Dd();
+    float a[6], h[6];
+    for (int i = 0; i < 50; ++i) {
+        cp.next(a);
+        halton.next(h);
+        for (int k = 0; k < 6; ++k) {
+            double expect = double(h[k]) + offset[k];
+            if (expect >= 1) expect -= 1;
+            EXPECT_NEAR(a[k], expect, 1e-6) << i << " " << k;
+        }
+    }
+}
+
+TEST(OwenScramble, SobolOwenPaddedPairsAreNetsAndDifferFromTheFirstPair) {
+    for (uint64_t seed : {uint64_t(3), uint64_t(8)}) {
+        const int k = 8;
+        const uint32_t n = 1u << k;
+        SobolOwenSequence seq(seed);
+        std::vector<std::array<float, 6>> pts(n);
+        for (auto& p : pts) seq.next(p);
+        for (int pair = 0; pair < 3; ++pair)
+            for (int a = 0; a <= k; ++a) {
+                std::vector<int> hits(n, 0);
+                for (const auto& p : pts) {
+                    uint32_t cx = uint32_t(double(p[size_t(2 * pair)]) * double(1u << a));
+                    uint32_t cy = uint32_t(double(p[size_t(2 * pair + 1)]) * double(1u << (k - a)));
+                    ++hits[(cy << a) | cx];
+                }
+                for (uint32_t c = 0; c < n; ++c) ASSERT_EQ(hits[c], 1) << "pair " << pair << " a " << a;
+            }
+        // The shuffle decorrelates the pairs: their coordinates are not the same order.
+        int same = 0;
+        for (const auto& p : pts) same += (p[0] < 0.5f) == (p[2] < 0.5f);
+        EXPECT_GT(same, int(n) / 4);
+        EXPECT_LT(same, 3 * int(n) / 4);
+    }
+}
+
+TEST(Sequences, EveryNameStartsAPointOfManyCoordinatesWithItsTwoDimensionalPoint) {
+    for (const std::string& name : sequenceNames()) {
+        float many[PointSequence::kMaxDimensions];
+        makeSequence(name, 7)->next(many);
+        Vec2 two = makeSequence(name, 7)->next2D();
+        EXPECT_EQ(many[0], two.x) << name;
+        EXPECT_EQ(many[1], two.y) << name;
+        for (float x : many) EXPECT_TRUE(x >= 0.0f && x < 1.0f) << name;
     }
 }
 

@@ -1,5 +1,6 @@
 #include "rb/sampling/sequences.h"
 
+#include "rb/core/check.h"
 #include "rb/sampling/rng.h"
 
 namespace rb {
@@ -39,9 +40,9 @@ uint32_t owenScramble(uint32_t x, uint32_t seed) {
 }
 
 SobolOwenSequence::SobolOwenSequence(uint64_t seed) {
+    // The first two seeds are those of the 2-D sequence; the others follow.
     Rng rng(seed, 0x50b);
-    const uint32_t s0 = rng.nextU32();
-    m_seeds = {s0, rng.nextU32()};
+    for (uint32_t& s : m_seeds) s = rng.nextU32();
 }
 
 static float fixedToUnit(uint32_t x) {
@@ -49,10 +50,18 @@ static float fixedToUnit(uint32_t x) {
     return float(x >> 8) * 0x1p-24f;
 }
 
-Vec2 SobolOwenSequence::next2D() {
+void SobolOwenSequence::next(std::span<float> out) {
+    RB_CHECK(out.size() <= kMaxDimensions);
     const uint32_t i = m_index++;
-    return {fixedToUnit(owenScramble(sobolDim0(i), m_seeds[0])),
-            fixedToUnit(owenScramble(sobolDim1(i), m_seeds[1]))};
+    for (size_t k = 0; k < out.size(); ++k) {
+        const size_t pair = k / 2;
+        // Pair 0 in index order; the others through a nested uniform shuffle of
+        // the index, which maps every aligned block of 2^m indices onto another
+        // one (a net again) and decorrelates the pairs [Burley 2020, §4].
+        const uint32_t j = pair == 0 ? i : owenScramble(i, m_seeds[2 * kPairs + pair]);
+        const uint32_t x = k % 2 == 0 ? sobolDim0(j) : sobolDim1(j);
+        out[k] = fixedToUnit(owenScramble(x, m_seeds[k]));
+    }
 }
 
 }  // namespace rb

@@ -9,6 +9,7 @@
 
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
+#include "rb/sampling/sequence.h"
 #include "rb/scene/scene.h"
 
 #include <cstdint>
@@ -35,8 +36,12 @@ struct LightOptions {
 };
 
 /// --method light: SK98 §4 stochastic iteration with one ray per step [DESIGN §2].
+/// With `points`, the sequence experiment's form [SK98 §6.1]: a single chain
+/// (the paper's "single walk") whose randomization points, one 6-D point per
+/// step (single_ray.h), all come from that sequence; options.chains is ignored.
 std::unique_ptr<Integrator> makeSingleRayIntegrator(const Scene& scene, const RenderSettings& settings,
-                                                    const LightOptions& options = {});
+                                                    const LightOptions& options = {},
+                                                    std::unique_ptr<PointSequence> points = nullptr);
 /// --method lighttrace: independent light paths with Russian roulette.
 std::unique_ptr<Integrator> makeLightTracer(const Scene& scene, const RenderSettings& settings,
                                             const LightOptions& options = {});

@@ -3,6 +3,7 @@
 // (pinhole importance, cosines, 1/d²), the emitter weights and the chain's
 // Russian roulette of both light methods at once. A wide 90° camera makes a
 // cos³/cos⁴ mistake visible as a centre/border difference.
+#include "rb/sampling/sequences.h"
 #include "rb/scene/loader.h"
 #include "rb/transport/light/light_test_util.h"
 #include "rb/transport/path_tracer/path_tracer.h"
@@ -93,6 +94,59 @@ TEST(LightFurnace, LightTracerMatchesLeOverOneMinusRhoHalf) {
 }
 TEST(LightFurnace, LightTracerMatchesLeOverOneMinusRhoBright) {
     expectFurnace(test::LightMethod::LightTrace, {0.8, 0.2}, 400);
+}
+
+// The sequence experiment's form of operator A: one chain whose 6-D
+// randomization points come from a PointSequence. With random sequences it is
+// the same unbiased estimator, and the furnace's answer must not move (a
+// coordinate shared by the branch choice and the Russian-roulette weight, for
+// one, would bias it). The furnace is blind to mix-ups that only correlate
+// where on an emitter and in which direction, being uniform.
+TEST(LightFurnace, SingleRayFromRandomSequencesMatchesLeOverOneMinusRho) {
+    const FurnaceCase c{0.5, 0.5};
+    auto scene = furnace(c);
+    const int rays = 16000;
+    for (const char* name : {"pcg", "drand48"}) {
+        SCOPED_TRACE(name);
+        std::vector<double> all;
+        for (int s = 0; s < kSeeds; ++s) {
+            RenderSettings settings;
+            settings.seed = 700 + uint64_t(s);
+            LightOptions options;
+            options.raysPerIteration = rays;
+            auto integrator = makeSingleRayIntegrator(*scene, settings, options, makeSequence(name, settings.seed));
+            for (int i = 0; i < kIterations; ++i) integrator->iterate(i);
+            EXPECT_NE(integrator->describe().find(std::string("1 chain x 16000")), std::string::npos)
+                << integrator->describe();
+            all.push_back(test::regionMean(integrator->image(), [](int, int) { return true; }));
+        }
+        const double rho = c.albedo, le = c.emission;
+        const double steps = double(rays) * kIterations;
+        const double expected = le / (1 - rho) - le * rho * rho / ((1 - rho) * (1 - rho) * steps);
+        test::MeanAndError e = test::meanAndError(all);
+        std::printf("  %-8s mean %.5f ± %.5f (expected %.5f)\n", name, e.mean, e.stdError, expected);
+        EXPECT_LT(kSigmas * e.stdError, 0.03 * expected);
+        EXPECT_NEAR(e.mean, expected, kSigmas * e.stdError);
+    }
+}
+
+TEST(LightFurnace, SingleRayFromASequenceIsDeterministic) {
+    auto scene = furnace({0.5, 0.5});
+    auto render = [&](const char* name) {
+        RenderSettings settings;
+        settings.seed = 9;
+        LightOptions options;
+        options.raysPerIteration = 500;
+        auto integrator = makeSingleRayIntegrator(*scene, settings, options, makeSequence(name, 9));
+        for (int i = 0; i < 3; ++i) integrator->iterate(i);
+        return integrator->image();
+    };
+    for (const char* name : {"halton", "sobol-owen", "pin"}) {
+        Film a = render(name), b = render(name);
+        ASSERT_EQ(a.size(), b.size());
+        for (size_t p = 0; p < a.size(); ++p) ASSERT_EQ(a[p].average(), b[p].average()) << name << " " << p;
+        EXPECT_TRUE(a.allFinite()) << name;
+    }
 }
 
 // Shading normals: the furnace sphere (level 1, 80 patches) with radial vertex

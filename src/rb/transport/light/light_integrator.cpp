@@ -51,17 +51,23 @@ void advance(LightPathChain& chain, int count, std::vector<Splat>& out) {
 template <class Chain>
 class ChainIntegrator final : public LightIntegratorBase {
 public:
+    /// `chains` empty: options.resolvedChains() chains with streams 0, 1, ...
     ChainIntegrator(const Scene& scene, const RenderSettings& settings, const LightOptions& options,
-                    std::string method, std::string unitOfWork)
+                    std::string method, std::string unitOfWork, std::vector<Chain> chains = {})
         : m_settings(settings), m_options(options), m_method(std::move(method)),
-          m_unitOfWork(std::move(unitOfWork)) {
+          m_unitOfWork(std::move(unitOfWork)), m_chains(std::move(chains)) {
         const Camera& camera = scene.camera();
         m_pixels = size_t(camera.width()) * size_t(camera.height());
-        m_perChain = options.resolvedRaysPerIteration(int(m_pixels));
-        int chains = options.resolvedChains();
-        m_chains.reserve(size_t(chains));
-        for (int c = 0; c < chains; ++c) m_chains.emplace_back(scene, settings.seed, uint64_t(c));
-        m_splats.resize(size_t(chains));
+        if (m_chains.empty()) {
+            const int count = options.resolvedChains();
+            m_chains.reserve(size_t(count));
+            for (int c = 0; c < count; ++c) m_chains.emplace_back(scene, settings.seed, uint64_t(c));
+        }
+        // Rays per chain and iteration: about one per pixel over all chains.
+        LightOptions perChain = options;
+        perChain.chains = int(m_chains.size());
+        m_perChain = perChain.resolvedRaysPerIteration(int(m_pixels));
+        m_splats.resize(m_chains.size());
         m_sum.assign(3 * m_pixels, 0.0);
         m_direct = directView(scene, settings.seed, options.resolvedDirectSamples());
     }
@@ -99,7 +105,7 @@ public:
 
     std::string describe() const override {
         std::ostringstream os;
-        os << m_method << ": " << m_chains.size() << " chains x " << m_perChain << ' ' << m_unitOfWork
+        os << m_method << ": " << m_chains.size() << (m_chains.size() == 1 ? " chain x " : " chains x ") << m_perChain << ' ' << m_unitOfWork
            << " per iteration (" << m_options.describe() << "), seed=" << m_settings.seed
            << " burnIn=" << m_settings.burnIn
            << ", M*Le from " << m_options.resolvedDirectSamples() << " jittered primary rays/pixel ("
@@ -138,10 +144,16 @@ private:
 }  // namespace
 
 std::unique_ptr<Integrator> makeSingleRayIntegrator(const Scene& scene, const RenderSettings& settings,
-                                                    const LightOptions& options) {
+                                                    const LightOptions& options,
+                                                    std::unique_ptr<PointSequence> points) {
+    std::string method = "light (SK98 sec. 4 single-ray stochastic iteration)";
+    std::vector<SingleRayChain> chains;
+    if (points) {
+        method += ", points from sequence " + points->name();
+        chains.emplace_back(scene, std::move(points));
+    }
     return std::make_unique<ChainIntegrator<SingleRayChain>>(
-        scene, settings, options, "light (SK98 sec. 4 single-ray stochastic iteration)",
-        "transport rays (+1 shadow ray to the eye each)");
+        scene, settings, options, method, "transport rays (+1 shadow ray to the eye each)", std::move(chains));
 }
 
 std::unique_ptr<Integrator> makeLightTracer(const Scene& scene, const RenderSettings& settings,

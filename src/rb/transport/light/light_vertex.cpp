@@ -34,11 +34,15 @@ float shadingCorrection(const LightVertex& v, Vec3 wNext) {
 }
 
 std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, Rng& rng) {
+    if (scene.emitters().empty()) return std::nullopt;  // draws nothing, as before
+    const float uPatch = rng.next1D();
+    const Vec2 uPoint = rng.next2D();
+    return sampleEmitterRay(scene, uPatch, uPoint, rng.next2D());
+}
+
+std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, float uPatch, Vec2 uPoint, Vec2 uDir) {
     const EmitterSampler& emitters = scene.emitters();
     if (emitters.empty()) return std::nullopt;
-    float uPatch = rng.next1D();
-    Vec2 uPoint = rng.next2D();
-    Vec2 uDir = rng.next2D();
     EmitterSample s = emitters.sample(uPatch, uPoint);
     if (!(s.pdfA > 0)) return std::nullopt;
     Vec3 local = cosineHemisphere(uDir);
@@ -49,8 +53,11 @@ std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, Rng& rng) {
 }
 
 std::optional<ScatterRay> scatterFrom(const LightVertex& v, Rng& rng) {
-    float uLobe = rng.next1D();
-    Vec2 u = rng.next2D();
+    const float uLobe = rng.next1D();
+    return scatterFrom(v, uLobe, rng.next2D());
+}
+
+std::optional<ScatterRay> scatterFrom(const LightVertex& v, float uLobe, Vec2 u) {
     std::optional<BsdfSample> bs = v.bsdf->sample(v.localArrive(), uLobe, u, TransportMode::Importance);
     if (!bs || !(bs->pdfW > 0) || bs->weight.isBlack()) return std::nullopt;
     Vec3 d = normalize(v.frame.toWorld(bs->wi));

@@ -49,7 +49,10 @@ struct EmitterRay {
     Rgb weight;
 };
 /// Point ∝ patch power (luminance), uniform on the patch; direction cosine-weighted
-/// about the emitting side. Empty when the scene has no emitter.
+/// about the emitting side, from the random numbers uPatch (which patch), uPoint
+/// (where on it) and uDir. Empty when the scene has no emitter.
+std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, float uPatch, Vec2 uPoint, Vec2 uDir);
+/// The same with the numbers drawn from rng in that order.
 std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, Rng& rng);
 
 /// A scattered particle: the ray and the factor its power is multiplied by,
@@ -58,7 +61,10 @@ struct ScatterRay {
     Ray ray;
     Rgb weight;
 };
-/// Samples the next direction at v with Bsdf::sample(..., Importance).
+/// Samples the next direction at v with Bsdf::sample(..., Importance) from the
+/// random numbers uLobe and u.
+std::optional<ScatterRay> scatterFrom(const LightVertex& v, float uLobe, Vec2 u);
+/// The same with the numbers drawn from rng in that order.
 std::optional<ScatterRay> scatterFrom(const LightVertex& v, Rng& rng);
 
 }  // namespace rb

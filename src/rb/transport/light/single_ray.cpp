@@ -7,6 +7,9 @@ namespace rb {
 SingleRayChain::SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream)
     : m_scene(&scene), m_rng(seed, stream), m_emittedLum(scene.emittedPower().luminance()) {}
 
+SingleRayChain::SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points)
+    : m_scene(&scene), m_rng(0, 0), m_points(std::move(points)), m_emittedLum(scene.emittedPower().luminance()) {}
+
 std::optional<Splat> SingleRayChain::step() {
     if (!(m_emittedLum > 0)) return std::nullopt;  // nothing emits: L = 0 beyond M·Le
 
@@ -17,15 +20,31 @@ std::optional<Splat> SingleRayChain::step() {
     float totalLum = m_emittedLum + continuedLum;
     float q = m_emittedLum / totalLum;
 
+    // The randomization point: drawn whole from the sequence, or value by value
+    // from the Rng in the order of use (only what the step needs).
+    float u[kPointDimensions];
+    if (m_points) m_points->next(u);
+    auto draw1 = [&](size_t k) { return m_points ? u[k] : m_rng.next1D(); };
+    auto draw2 = [&](size_t k) { return m_points ? Vec2{u[k], u[k + 1]} : m_rng.next2D(); };
+
     std::optional<Ray> ray;
     Rgb power;
-    if (!m_point || continuedLum <= 0 || m_rng.next1D() < q) {
+    if (!m_point || continuedLum <= 0 || draw1(0) < q) {
         ++m_stats.walks;
-        if (std::optional<EmitterRay> e = sampleEmitterRay(*m_scene, m_rng)) {
+        std::optional<EmitterRay> e;
+        if (!m_scene->emitters().empty()) {
+            const float uPatch = draw1(1);
+            const Vec2 uPoint = draw2(2);
+            e = sampleEmitterRay(*m_scene, uPatch, uPoint, draw2(4));
+        }
+        if (e) {
             ray = e->ray;
             power = e->weight / q;
         }
-    } else if (std::optional<ScatterRay> s = scatterFrom(*m_point, m_rng)) {
+    } else if (std::optional<ScatterRay> s = [&] {
+                   const float uLobe = draw1(1);
+                   return scatterFrom(*m_point, uLobe, draw2(4));
+               }()) {
         ray = s->ray;
         // Point branch: Φ_n (f cos/pdf) c_s / (1-q), with 1-q = lum(Φ_n a)/lum Φ_{n+1}.
         power = m_point->power * s->weight * (totalLum / continuedLum);

@@ -29,8 +29,10 @@
 // ≤ lum(Φe)/(1 - a_max): the carried power never explodes.
 
 #include "rb/transport/light/light.h"
+#include "rb/sampling/sequence.h"
 #include "rb/transport/light/splat.h"
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -40,6 +42,10 @@ class SingleRayChain {
 public:
     /// The chain's random numbers come from rb::Rng(seed, stream) only.
     SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream);
+    /// The chain's randomization points come from `points`, one 6-D point per
+    /// step [SK98 §6.1; DESIGN §4]: (branch, patch or lobe, point on the patch
+    /// (2), direction (2)); a scatter step leaves the point's coordinates unused.
+    SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points);
 
     /// One step: choose the ray, trace it, return the splat of the point it hit.
     std::optional<Splat> step();
@@ -51,9 +57,13 @@ public:
     Rgb carriedPower() const { return m_point ? m_point->power : Rgb(); }
     const ChainStats& stats() const { return m_stats; }
 
+    /// Coordinates of the randomization point of one step.
+    static constexpr size_t kPointDimensions = 6;
+
 private:
     const Scene* m_scene;
     Rng m_rng;
+    std::unique_ptr<PointSequence> m_points;  ///< null: the numbers come from m_rng
     float m_emittedLum;
     std::optional<LightVertex> m_point;
     ChainStats m_stats;
