@@ -111,7 +111,7 @@ public:
            << ", M*Le from " << m_options.resolvedDirectSamples() << " jittered primary rays/pixel ("
            << kEdgeStrata * kEdgeStrata << " at emitter edges)"
            << ", shading normals: Veach adjoint correction (exactly 1 on flat patches)"
-           << ", environment only seen directly";
+           << ", environment light emitted through the bounding sphere's disk";
         return os.str();
     }
 

@@ -4,6 +4,7 @@
 #include "rb/core/math.h"
 #include "rb/sampling/warp.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rb {
@@ -33,23 +34,58 @@ float shadingCorrection(const LightVertex& v, Vec3 wNext) {
     return std::fabs(dot(v.wArrive, v.ns)) * std::fabs(dot(wNext, v.ng)) / den;
 }
 
+namespace {
+
+/// The radius of the environment's emitting disk: the bounding sphere, enlarged
+/// so that no origin lies inside the scene's bounding box.
+float environmentRadius(const Scene& scene) {
+    const float r = scene.bounds().boundingRadius();
+    return 1.01f * r + 1e-4f;
+}
+
+}  // namespace
+
+Rgb environmentPower(const Scene& scene) {
+    const Rgb le = scene.environment();
+    if (le.isBlack() || scene.patches().empty()) return {};
+    const float R = environmentRadius(scene);
+    return le * (kFourPi * kPi * R * R);
+}
+
+Rgb sourcePower(const Scene& scene) { return scene.emittedPower() + environmentPower(scene); }
+
 std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, Rng& rng) {
-    if (scene.emitters().empty()) return std::nullopt;  // draws nothing, as before
+    if (!(sourcePower(scene).luminance() > 0)) return std::nullopt;  // draws nothing, as before
     const float uPatch = rng.next1D();
     const Vec2 uPoint = rng.next2D();
     return sampleEmitterRay(scene, uPatch, uPoint, rng.next2D());
 }
 
 std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, float uPatch, Vec2 uPoint, Vec2 uDir) {
+    const Rgb env = environmentPower(scene);
+    const float envLum = env.luminance(), totalLum = envLum + scene.emittedPower().luminance();
+    if (!(totalLum > 0)) return std::nullopt;
+    const float pEnv = envLum / totalLum;
+    if (uPatch < pEnv) {
+        // Radiance Le_env along t through the disk: weight Le_env / (pdf_t pdf_disk pEnv).
+        const Vec3 t = uniformSphere(uDir);
+        const Frame frame(t);
+        const float R = environmentRadius(scene);
+        const Vec2 disk = concentricDisk(uPoint);
+        const Vec3 o = scene.bounds().center() - R * t + R * (disk.x * frame.s + disk.y * frame.t);
+        return EmitterRay{Ray{o, t}, env / pEnv};
+    }
     const EmitterSampler& emitters = scene.emitters();
     if (emitters.empty()) return std::nullopt;
-    EmitterSample s = emitters.sample(uPatch, uPoint);
+    // Reuse the choice's remainder for the patch (uniform on [0,1) again).
+    const float u = std::min((uPatch - pEnv) / (1 - pEnv), 0x1.fffffep-1f);
+    EmitterSample s = emitters.sample(u, uPoint);
     if (!(s.pdfA > 0)) return std::nullopt;
     Vec3 local = cosineHemisphere(uDir);
     if (!(local.z > 0)) return std::nullopt;
     Vec3 d = Frame(s.n).toWorld(local);
     // Le cosθ / (pdfA · cosθ/π): the cosine cancels exactly [SK98 eq. 25].
-    return EmitterRay{spawnRay(s.p, s.n, d), s.Le * (kPi / s.pdfA)};
+    return EmitterRay{spawnRay(s.p, s.n, d), s.Le * (kPi / (s.pdfA * (1 - pEnv)))};
 }
 
 std::optional<ScatterRay> scatterFrom(const LightVertex& v, Rng& rng) {

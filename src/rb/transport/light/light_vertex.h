@@ -43,14 +43,27 @@ LightVertex makeLightVertex(const Scene& scene, const Ray& ray, const Hit& hit, 
 /// a denominator vanishes (grazing at float precision: zero-measure, dropped).
 float shadingCorrection(const LightVertex& v, Vec3 wNext);
 
-/// A ray leaving an emitter, its power weight Le cosθ / (pdfA pdfW) = π Le / pdfA.
+/// The power the environment sends into the scene, as the light methods emit it:
+/// uniform directions t and, for each, uniform points on the disk of radius R
+/// (the scene's bounding sphere, slightly enlarged) perpendicular to t, outside
+/// the scene: Φ_env = Le_env · 4π · πR². Rays that miss the scene carry their
+/// share away unused, so the estimate stays unbiased. Black when Le_env is.
+Rgb environmentPower(const Scene& scene);
+/// Φe of the light methods: the emitting patches' power plus environmentPower().
+Rgb sourcePower(const Scene& scene);
+
+/// A ray leaving a light source, and its power weight: π Le / pdfA for a patch
+/// (Le cosθ / (pdfA pdfW)), Φ_env for the environment, each divided by the
+/// probability of choosing that source.
 struct EmitterRay {
     Ray ray;
     Rgb weight;
 };
-/// Point ∝ patch power (luminance), uniform on the patch; direction cosine-weighted
-/// about the emitting side, from the random numbers uPatch (which patch), uPoint
-/// (where on it) and uDir. Empty when the scene has no emitter.
+/// The source by luminance power (the environment, or the patches), then for a
+/// patch: which one ∝ its power, a uniform point on it, a cosine-weighted
+/// direction about the emitting side; for the environment: a uniform direction
+/// and a uniform point on its disk. uPatch chooses (reused after the source
+/// choice), uPoint places, uDir points. Empty when nothing emits.
 std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, float uPatch, Vec2 uPoint, Vec2 uDir);
 /// The same with the numbers drawn from rng in that order.
 std::optional<EmitterRay> sampleEmitterRay(const Scene& scene, Rng& rng);

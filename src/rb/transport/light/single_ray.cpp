@@ -5,10 +5,10 @@
 namespace rb {
 
 SingleRayChain::SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream)
-    : m_scene(&scene), m_rng(seed, stream), m_emittedLum(scene.emittedPower().luminance()) {}
+    : m_scene(&scene), m_rng(seed, stream), m_emittedLum(sourcePower(scene).luminance()) {}
 
 SingleRayChain::SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points)
-    : m_scene(&scene), m_rng(0, 0), m_points(std::move(points)), m_emittedLum(scene.emittedPower().luminance()) {}
+    : m_scene(&scene), m_rng(0, 0), m_points(std::move(points)), m_emittedLum(sourcePower(scene).luminance()) {}
 
 std::optional<Splat> SingleRayChain::step() {
     if (!(m_emittedLum > 0)) return std::nullopt;  // nothing emits: L = 0 beyond M·Le
@@ -31,13 +31,9 @@ std::optional<Splat> SingleRayChain::step() {
     Rgb power;
     if (!m_point || continuedLum <= 0 || draw1(0) < q) {
         ++m_stats.walks;
-        std::optional<EmitterRay> e;
-        if (!m_scene->emitters().empty()) {
-            const float uPatch = draw1(1);
-            const Vec2 uPoint = draw2(2);
-            e = sampleEmitterRay(*m_scene, uPatch, uPoint, draw2(4));
-        }
-        if (e) {
+        const float uPatch = draw1(1);
+        const Vec2 uPoint = draw2(2);
+        if (std::optional<EmitterRay> e = sampleEmitterRay(*m_scene, uPatch, uPoint, draw2(4))) {
             ray = e->ray;
             power = e->weight / q;
         }

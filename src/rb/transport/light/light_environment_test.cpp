@@ -1,0 +1,110 @@
+// Environment light in the light methods: a uniform sky Le enters through the
+// disk of the scene's bounding sphere (environmentPower). Analytic check: a
+// diffuse plane of albedo ρ that sees only the sky (and is seen filling the
+// image) reflects L = ρ Le; the path tracer, which meets the sky at the end of
+// its escaped rays, must agree. Then an open box, where the sky's light also
+// bounces between the walls, against the path tracer.
+
+#include "rb/scene/builder.h"
+#include "rb/scene/json_scene.h"
+#include "rb/transport/light/light_test_util.h"
+#include "rb/transport/path_tracer/path_tracer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace rb {
+namespace {
+
+constexpr int kSeeds = 8;
+constexpr double kSigmas = 5.0;  // t with 7 d.o.f.: two-sided p ≈ 1.6e-3 per comparison
+
+std::unique_ptr<Scene> sceneFrom(const std::string& text) {
+    return buildScene(parseJsonScene("sky.json", text), LoadOptions{});
+}
+
+// The quad [-1,1]² (z = 0, front +z); a 60° camera 1.5 m above it sees only
+// the plane (half-width 0.87 m at the plane).
+const char* kPlane = R"({
+  "camera": { "position": [0, 0, 1.5], "look_at": [0, 0, 0], "up": [0, 1, 0], "vfov": 60, "resolution": [16, 16] },
+  "materials": [ { "name": "ground", "type": "lambert", "reflectance": 0.5 } ],
+  "objects": [ { "name": "ground", "type": "quad", "material": "ground" } ],
+  "environment": 1
+})";
+
+// An open box (no top), 2 m wide, under the sky; the camera looks in from above.
+const char* kOpenBox = R"({
+  "camera": { "position": [0, 0, 3.2], "look_at": [0, 0, 0], "up": [0, 1, 0], "vfov": 40, "resolution": [16, 16] },
+  "materials": [ { "name": "white", "type": "lambert", "reflectance": 0.7 },
+                 { "name": "red", "type": "lambert", "reflectance": [0.7, 0.2, 0.1] } ],
+  "objects": [
+    { "name": "floor", "type": "quad", "material": "white" },
+    { "name": "left", "type": "quad", "material": "red",
+      "transform": { "rotate": { "axis": [0, 1, 0], "angle": 90 }, "translate": [-1, 0, 1] } },
+    { "name": "right", "type": "quad", "material": "white",
+      "transform": { "rotate": { "axis": [0, 1, 0], "angle": -90 }, "translate": [1, 0, 1] } },
+    { "name": "back", "type": "quad", "material": "white",
+      "transform": { "rotate": { "axis": [1, 0, 0], "angle": -90 }, "translate": [0, 1, 1] } },
+    { "name": "front", "type": "quad", "material": "white",
+      "transform": { "rotate": { "axis": [1, 0, 0], "angle": 90 }, "translate": [0, -1, 1] } }
+  ],
+  "environment": [0.9, 0.95, 1.0]
+})";
+
+double imageMean(const Film& f) { return test::regionMean(f, [](int, int) { return true; }); }
+
+test::MeanAndError lightMean(test::LightMethod method, const Scene& scene, int iterations) {
+    LightOptions options;
+    options.chains = 8;
+    options.raysPerIteration = 2000;
+    std::vector<double> v;
+    for (int s = 0; s < kSeeds; ++s) v.push_back(imageMean(test::renderLight(method, scene, 40 + s, options, iterations)));
+    return test::meanAndError(v);
+}
+
+test::MeanAndError pathMean(const Scene& scene, int spp) {
+    std::vector<double> v;
+    for (int s = 0; s < kSeeds; ++s) {
+        RenderSettings settings;
+        settings.seed = 80 + uint64_t(s);
+        auto pt = makePathTracer(scene, settings);
+        for (int i = 0; i < spp; ++i) pt->iterate(i);
+        v.push_back(imageMean(pt->image()));
+    }
+    return test::meanAndError(v);
+}
+
+TEST(LightEnvironment, PlaneUnderTheSkyReflectsRhoTimesLe) {
+    auto scene = sceneFrom(kPlane);
+    const double expected = 0.5;  // ρ Le: the plane sees nothing but the sky
+    for (auto method : {test::LightMethod::SingleRay, test::LightMethod::LightTrace}) {
+        test::MeanAndError m = lightMean(method, *scene, 20);
+        std::printf("  %s: %.5f ± %.5f (expected %.5f)\n",
+                    method == test::LightMethod::SingleRay ? "light" : "lighttrace", m.mean, m.stdError, expected);
+        EXPECT_LT(kSigmas * m.stdError, 0.03 * expected);
+        EXPECT_NEAR(m.mean, expected, kSigmas * m.stdError);
+    }
+    test::MeanAndError p = pathMean(*scene, 16);
+    EXPECT_NEAR(p.mean, expected, kSigmas * p.stdError + 1e-6);
+}
+
+TEST(LightEnvironment, OpenBoxUnderTheSkyAgreesWithPathTracer) {
+    auto scene = sceneFrom(kOpenBox);
+    test::MeanAndError p = pathMean(*scene, 256);
+    for (auto method : {test::LightMethod::SingleRay, test::LightMethod::LightTrace}) {
+        test::MeanAndError l = lightMean(method, *scene, 20);
+        const double se = std::hypot(l.stdError, p.stdError);
+        std::printf("  %s: %.5f ± %.5f, path %.5f ± %.5f\n",
+                    method == test::LightMethod::SingleRay ? "light" : "lighttrace", l.mean, l.stdError, p.mean,
+                    p.stdError);
+        // Power: missing the bounced sky light (about a third here) or the sky
+        // altogether would be far outside; the test resolves 3%.
+        EXPECT_LT(kSigmas * se, 0.03 * p.mean);
+        EXPECT_NEAR(l.mean, p.mean, kSigmas * se);
+    }
+}
+
+}  // namespace
+}  // namespace rb
