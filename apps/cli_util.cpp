@@ -69,6 +69,9 @@ LoadOptions SceneFlags::loadOptions() const {
 void MethodFlags::add(CLI::App& app) {
     app.add_option("--method", settings.method, "bundle (default), path, light or lighttrace");
     app.add_option("--seed", settings.seed, "Random seed; the same seed and thread count give the same image");
+    app.add_option("--sequence", options.sequence,
+                   "bundle, light: source of randomization points (pcg, rand, drand48, halton, hammersley, pin, "
+                   "sobol-owen, halton-cp); light then runs one chain");
     app.add_option("--threads", settings.threads, "Worker threads (0 = all cores)");
     app.add_option("--burn-in", settings.burnIn, "Discard the first K iterations (stochastic iteration)");
     app.add_flag("-q,--quiet", settings.quiet, "No progress or log lines on stderr");
@@ -118,6 +121,7 @@ void MethodFlags::resolve() {
     if (options.bundle.scheme != BundleOptions::Scheme::Normal && settings.method != "bundle")
         throw InputError("--scheme: " + scheme + " is implemented for --method bundle only, not " + settings.method);
     options.path.nee = !noNee;
+    checkMethodOptions(settings, options);
 }
 
 }  // namespace rb::cli

@@ -55,6 +55,8 @@ int ConvergeCommand::run() {
     RenderSettings& settings = methodFlags.settings;
     methodFlags.resolve();
     const bool light = settings.method == "light";
+    if (!methodFlags.options.sequence.empty())
+        throw InputError("--sequence: converge compares a list, give it as --sequences");
     if (settings.method != "bundle" && !light)
         throw InputError("--method: converge takes bundle or light, not \"" + settings.method + "\"");
     if (iterations < 1) throw InputError("--iterations: must be >= 1");

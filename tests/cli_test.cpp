@@ -166,6 +166,19 @@ TEST_F(CliTest, SchemeFlagsNameTheProblem) {
                          (dir / "c").string(), {"--scheme", "diffuse"});
 }
 
+TEST_F(CliTest, RenderTakesASequenceForBundleAndLightOnly) {
+    const std::string out = " -q -o " + (dir / "s.exr").string();
+    EXPECT_EQ(runCli("render furnace --resolution 8x8 --iterations 3 --sequence halton" + out).exitCode, 0);
+    EXPECT_EQ(runCli("render furnace --resolution 8x8 --method light --iterations 3 --sequence sobol-owen" + out)
+                  .exitCode, 0);
+    fs::remove(dir / "s.exr");
+    expectInputError("render furnace --resolution 8x8 --iterations 3 --sequence sobol3" + out, {"sobol3", "halton-cp"});
+    expectInputError("render furnace --resolution 8x8 --method path --iterations 3 --sequence halton" + out,
+                     {"--sequence", "path"});
+    expectInputError("converge furnace --resolution 8x8 --iterations 3 --sequence halton -o " + (dir / "c").string(),
+                     {"--sequence", "--sequences"});
+}
+
 TEST_F(CliTest, ConvergeComparesSchemesOnOnePlot) {
     std::string prefix = (dir / "c").string();
     RunResult r = runCli("converge furnace --resolution 8x8 --sequences pcg --schemes normal,semi,dstep "

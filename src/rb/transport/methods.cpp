@@ -1,6 +1,7 @@
 #include "rb/transport/methods.h"
 
 #include "rb/core/error.h"
+#include "rb/sampling/sequences.h"
 
 namespace rb {
 
@@ -12,13 +13,13 @@ struct MethodEntry {
 
 const MethodEntry kMethods[] = {
     {"bundle", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
-         return makeBundleIntegrator(s, r, o.bundle);
+         return makeBundleIntegrator(s, r, o.bundle, o.sequence.empty() ? nullptr : makeSequence(o.sequence, r.seed));
      }},
     {"path", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
          return makePathTracer(s, r, o.path);
      }},
     {"light", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
-         return makeSingleRayIntegrator(s, r, o.light);
+         return makeSingleRayIntegrator(s, r, o.light, o.sequence.empty() ? nullptr : makeSequence(o.sequence, r.seed));
      }},
     {"lighttrace", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
          return makeLightTracer(s, r, o.light);
@@ -32,8 +33,16 @@ std::vector<std::string> methodNames() {
     return names;
 }
 
+void checkMethodOptions(const RenderSettings& settings, const MethodOptions& options) {
+    if (options.sequence.empty()) return;
+    if (settings.method != "bundle" && settings.method != "light")
+        throw InputError("--sequence: only --method bundle and light draw from a sequence, not " + settings.method);
+    makeSequence(options.sequence, 0);  // InputError naming the valid ones
+}
+
 std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSettings& settings,
                                              const MethodOptions& options) {
+    checkMethodOptions(settings, options);
     for (const MethodEntry& m : kMethods)
         if (settings.method == m.name) return m.create(scene, settings, options);
     std::string list;
