@@ -85,8 +85,8 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--direct", direct, "bundle: direct light by shadow rays (shadow, default) or by the bundles "
                                        "alone (bundle, the paper's pure method)");
     app.add_option("--scheme", scheme, "bundle: iteration scheme, normal (default), semi (diffuse scenes only) "
-                                       "or dstep");
-    app.add_option("--walk-length", options.bundle.walkLength, "bundle: D of --scheme dstep (default 8)");
+                                       "or dstep; light: normal or dstep");
+    app.add_option("--walk-length", options.bundle.walkLength, "bundle, light: D of --scheme dstep (default 8)");
     // Path tracer.
     app.add_option("--max-depth", options.path.maxDepth, "path: maximum path length (0 = Russian roulette only)");
     app.add_flag("--no-nee", noNee, "path: BSDF sampling only, no next-event estimation");
@@ -118,8 +118,14 @@ void MethodFlags::resolve() {
     options.bundle.scheme = parseScheme(scheme);
     if (options.bundle.walkLength < 1 || options.bundle.walkLength > 1000000)
         throw InputError("--walk-length: must be in [1, 1000000]");
-    if (options.bundle.scheme != BundleOptions::Scheme::Normal && settings.method != "bundle")
-        throw InputError("--scheme: " + scheme + " is implemented for --method bundle only, not " + settings.method);
+    // The light method's chains have D-step iteration; semi-iteration would
+    // need its complete radiance, which a chain of single points never has.
+    const bool lightDStep = settings.method == "light" && options.bundle.scheme == BundleOptions::Scheme::DStep;
+    if (options.bundle.scheme != BundleOptions::Scheme::Normal && settings.method != "bundle" && !lightDStep)
+        throw InputError("--scheme: " + scheme + " is implemented for --method bundle" +
+                         (scheme == "dstep" ? std::string(" and light") : std::string()) + " only, not " +
+                         settings.method);
+    if (lightDStep) options.light.walkLength = options.bundle.walkLength;
     options.path.nee = !noNee;
     checkMethodOptions(settings, options);
 }

@@ -68,8 +68,10 @@ int ConvergeCommand::run() {
     std::vector<std::string> schemeNames = schemes.empty() ? std::vector<std::string>{methodFlags.scheme}
                                                            : splitList(schemes);
     if (schemeNames.empty()) throw InputError("--schemes: give at least one scheme");
-    if (light && (schemeNames.size() > 1 || schemeNames[0] != "normal"))
-        throw InputError("--schemes: the iteration schemes are implemented for --method bundle only");
+    for (const std::string& scheme : schemeNames)
+        if (light && scheme == "semi")
+            throw InputError("--schemes: semi-iteration is implemented for --method bundle only (it needs the "
+                             "complete radiance, which the light method's chain of points never has)");
     // One series per (sequence, scheme); the label alone names it in the CSV and the plot.
     struct Series {
         std::string sequence;
@@ -111,7 +113,9 @@ int ConvergeCommand::run() {
                          light ? "light (independent Rng chains)" : "pcg");
         // light: the usual independent chains (Rng streams 0..63, none of them the
         // pcg sequence's), which also run in parallel.
-        auto integrator = light ? makeSingleRayIntegrator(*scene, refSettings, methodFlags.options.light)
+        LightOptions referenceLight = methodFlags.options.light;
+        referenceLight.walkLength = 1;
+        auto integrator = light ? makeSingleRayIntegrator(*scene, refSettings, referenceLight)
                                 : makeBundleIntegrator(*scene, refSettings, bundle,
                                                        makeSequence("pcg", kReferenceSequenceSeed));
         RenderStats stats = runProgressive(*integrator, refSettings);
@@ -126,9 +130,11 @@ int ConvergeCommand::run() {
     copt.quiet = settings.quiet;
     ConvergenceResult result = runConvergence(labels, iterations, ref, [&](const std::string& label) {
         const Series& s = series.at(label);
-        if (light)
-            return makeSingleRayIntegrator(*scene, settings, methodFlags.options.light,
-                                           makeSequence(s.sequence, settings.seed));
+        if (light) {
+            LightOptions options = methodFlags.options.light;
+            options.walkLength = s.scheme == BundleOptions::Scheme::DStep ? methodFlags.options.bundle.walkLength : 1;
+            return makeSingleRayIntegrator(*scene, settings, options, makeSequence(s.sequence, settings.seed));
+        }
         BundleOptions options = methodFlags.options.bundle;
         options.scheme = s.scheme;
         return makeBundleIntegrator(*scene, settings, options, makeSequence(s.sequence, settings.seed));

@@ -160,6 +160,10 @@ TEST_F(CliTest, SchemeFlagsNameTheProblem) {
                      {"--scheme", "diffuse", "\""});
     expectInputError("render furnace --resolution 8x8 --method path --iterations 2 --scheme dstep" + out,
                      {"--scheme", "bundle"});
+    expectInputError("render furnace --resolution 8x8 --method light --iterations 2 --scheme semi" + out,
+                     {"--scheme", "bundle"});
+    EXPECT_EQ(runCli("render furnace --resolution 8x8 --method light --iterations 2 --scheme dstep" + out).exitCode, 0);
+    fs::remove(dir / "s.exr");
     expectInputError("render furnace --resolution 8x8 --iterations 2 --scheme dstep --walk-length 0" + out,
                      {"--walk-length"});
     expectInputError("converge cornell-glossy --resolution 8x8 --iterations 2 --schemes normal,semi -o " +
@@ -199,7 +203,7 @@ TEST_F(CliTest, ConvergeRunsTheLightMethodFromSequences) {
     std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
     for (const char* label : {"\npcg,", "\nhalton,"}) EXPECT_NE(text.find(label), std::string::npos) << text;
     expectInputError("converge furnace --method path --iterations 2 -o " + prefix, {"--method", "path"});
-    expectInputError("converge furnace --method light --schemes normal,dstep --iterations 2 -o " + prefix,
+    expectInputError("converge furnace --method light --schemes normal,semi --iterations 2 -o " + prefix,
                      {"--schemes", "bundle"});
 }
 

@@ -27,6 +27,9 @@ struct LightOptions {
     /// Primary rays per pixel for the deterministic emitter image M·Le; 0: 16 (4x4 jittered
     /// strata). Pixels at emitter edges always get 32x32 strata (direct_view.h).
     int directSamplesPerPixel = 0;
+    /// --method light only: D of D-step iteration [SK98 §2.1.2; single_ray.h];
+    /// 1 = normal iteration.
+    int walkLength = 1;
 
     int resolvedChains() const { return chains > 0 ? chains : 64; }
     int resolvedRaysPerIteration(int pixels) const;

@@ -6,6 +6,7 @@
 #include "rb/sampling/sequences.h"
 #include "rb/scene/loader.h"
 #include "rb/transport/light/light_test_util.h"
+#include "rb/transport/light/single_ray.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 
 #include <gtest/gtest.h>
@@ -94,6 +95,55 @@ TEST(LightFurnace, LightTracerMatchesLeOverOneMinusRhoHalf) {
 }
 TEST(LightFurnace, LightTracerMatchesLeOverOneMinusRhoBright) {
     expectFurnace(test::LightMethod::LightTrace, {0.8, 0.2}, 400);
+}
+
+// D-step iteration of operator A [SK98 §2.1.2]: emission enters only every D
+// steps and the image weights each splat by D. Its energy defect here is the
+// average over walks of ρ^{(w+1)D+1}/(1-ρ)·Le, a few 1e-6 of the answer at
+// 40,000 steps per chain; a missing factor D would give Le + (L-Le)/D.
+TEST(LightFurnace, SingleRayDStepMatchesLeOverOneMinusRho) {
+    for (const FurnaceCase c : {FurnaceCase{0.5, 0.5}, FurnaceCase{0.8, 0.2}}) {
+        auto scene = furnace(c);
+        const int D = 4;
+        std::vector<double> all;
+        for (int s = 0; s < kSeeds; ++s) {
+            RenderSettings settings;
+            settings.seed = 500 + uint64_t(s);
+            LightOptions options;
+            options.chains = 8;
+            options.raysPerIteration = 2000;
+            options.walkLength = D;
+            auto integrator = makeSingleRayIntegrator(*scene, settings, options);
+            for (int i = 0; i < kIterations; ++i) integrator->iterate(i);
+            all.push_back(test::regionMean(integrator->image(), [](int, int) { return true; }));
+        }
+        const double rho = c.albedo, le = c.emission;
+        const int walks = 2000 * kIterations / D;
+        double defect = 0;
+        for (int w = 0; w < walks; ++w) defect += std::pow(rho, (w + 1) * D + 1) / (1 - rho) * le / walks;
+        const double expected = le / (1 - rho) - defect;
+        test::MeanAndError e = test::meanAndError(all);
+        std::printf("  rho %.1f D=%d: mean %.5f ± %.5f (expected %.5f)\n", rho, D, e.mean, e.stdError, expected);
+        EXPECT_LT(kSigmas * e.stdError, 0.03 * expected);
+        EXPECT_NEAR(e.mean, expected, kSigmas * e.stdError);
+    }
+}
+
+TEST(LightChain, DStepCountsFromTheFirstWalkStartAfterBurnIn) {
+    auto scene = furnace({0.5, 0.5});
+    SingleRayChain chain(*scene, 1, 0, 4);
+    for (int i = 0; i < 5; ++i) {
+        EXPECT_FALSE(chain.countsNextStep(false));
+        chain.step();
+    }
+    for (int i = 5; i < 8; ++i) {  // steps 5..7 are inside the second walk
+        EXPECT_FALSE(chain.countsNextStep(true)) << i;
+        chain.step();
+    }
+    EXPECT_TRUE(chain.atWalkStart());
+    EXPECT_TRUE(chain.countsNextStep(true));  // step 8 starts the third walk
+    chain.step();
+    EXPECT_TRUE(chain.countsNextStep(true));
 }
 
 // The sequence experiment's form of operator A: one chain whose 6-D

@@ -14,6 +14,7 @@
 #include <tbb/partitioner.h>
 
 #include <algorithm>
+#include <type_traits>
 #include <sstream>
 #include <vector>
 
@@ -29,6 +30,7 @@ std::string LightOptions::describe() const {
     std::ostringstream os;
     os << "chains=" << resolvedChains() << " raysPerIteration="
        << (raysPerIteration > 0 ? std::to_string(raysPerIteration) : "auto") << " directSpp=" << resolvedDirectSamples();
+    if (walkLength > 1) os << " scheme=dstep walk-length=" << walkLength;
     return os.str();
 }
 
@@ -39,13 +41,24 @@ public:
     virtual ChainStats stats() const = 0;
 };
 
-/// Advances one chain of either kind by `count` units, appending its splats.
-void advance(SingleRayChain& chain, int count, std::vector<Splat>& out) {
-    for (int i = 0; i < count; ++i)
-        if (std::optional<Splat> s = chain.step()) out.push_back(*s);
+/// Advances one chain of either kind by `count` units, appending the splats of
+/// the units that count in the image (none before `estimating`), and returns
+/// how many did.
+int64_t advance(SingleRayChain& chain, int count, std::vector<Splat>& out, bool estimating) {
+    int64_t counted = 0;
+    for (int i = 0; i < count; ++i) {
+        const bool counts = chain.countsNextStep(estimating);  // D-step: from a walk start on
+        std::optional<Splat> s = chain.step();
+        if (!counts) continue;
+        ++counted;
+        if (s) out.push_back(*s);
+    }
+    return counted;
 }
-void advance(LightPathChain& chain, int count, std::vector<Splat>& out) {
-    for (int i = 0; i < count; ++i) chain.walk(out);
+int64_t advance(LightPathChain& chain, int count, std::vector<Splat>& out, bool estimating) {
+    std::vector<Splat> discard;
+    for (int i = 0; i < count; ++i) chain.walk(estimating ? out : discard);
+    return estimating ? count : 0;
 }
 
 template <class Chain>
@@ -54,20 +67,28 @@ public:
     /// `chains` empty: options.resolvedChains() chains with streams 0, 1, ...
     ChainIntegrator(const Scene& scene, const RenderSettings& settings, const LightOptions& options,
                     std::string method, std::string unitOfWork, std::vector<Chain> chains = {})
-        : m_settings(settings), m_options(options), m_method(std::move(method)),
+        : m_settings(settings), m_options(options),
+          m_walkLength(std::is_same_v<Chain, SingleRayChain> ? std::max(1, options.walkLength) : 1),
+          m_method(std::move(method)),
           m_unitOfWork(std::move(unitOfWork)), m_chains(std::move(chains)) {
         const Camera& camera = scene.camera();
         m_pixels = size_t(camera.width()) * size_t(camera.height());
         if (m_chains.empty()) {
             const int count = options.resolvedChains();
             m_chains.reserve(size_t(count));
-            for (int c = 0; c < count; ++c) m_chains.emplace_back(scene, settings.seed, uint64_t(c));
+            for (int c = 0; c < count; ++c) {
+                if constexpr (std::is_same_v<Chain, SingleRayChain>)
+                    m_chains.emplace_back(scene, settings.seed, uint64_t(c), options.walkLength);
+                else
+                    m_chains.emplace_back(scene, settings.seed, uint64_t(c));
+            }
         }
         // Rays per chain and iteration: about one per pixel over all chains.
         LightOptions perChain = options;
         perChain.chains = int(m_chains.size());
         m_perChain = perChain.resolvedRaysPerIteration(int(m_pixels));
         m_splats.resize(m_chains.size());
+        m_countedNow.assign(m_chains.size(), 0);
         m_sum.assign(3 * m_pixels, 0.0);
         m_direct = directView(scene, settings.seed, options.resolvedDirectSamples());
     }
@@ -79,23 +100,26 @@ public:
         tbb::parallel_for(tbb::blocked_range<int>(0, chains, 1), [&](const tbb::blocked_range<int>& r) {
             for (int c = r.begin(); c < r.end(); ++c) {
                 m_splats[size_t(c)].clear();
-                advance(m_chains[size_t(c)], m_perChain, m_splats[size_t(c)]);
+                // Burn-in: chains advance, nothing is averaged.
+                m_countedNow[size_t(c)] =
+                    advance(m_chains[size_t(c)], m_perChain, m_splats[size_t(c)], index >= m_settings.burnIn);
             }
         }, tbb::simple_partitioner());
         ++m_done;
-        if (index < m_settings.burnIn) return;  // burn-in: chains advance, nothing is averaged
         // Merge in chain order, then in step order: the sum is thread-count independent.
-        for (const std::vector<Splat>& list : m_splats)
-            for (const Splat& s : list)
+        for (size_t c = 0; c < m_chains.size(); ++c) {
+            for (const Splat& s : m_splats[c])
                 for (int ch = 0; ch < 3; ++ch) m_sum[3 * size_t(s.pixel) + size_t(ch)] += double(s.value[ch]);
-        ++m_counted;
+            m_counted += m_countedNow[c];
+        }
     }
 
     Film image() const override {
         Film film = m_direct;
         if (m_counted == 0) return film;
-        // Normal iteration: P̃ = M Le + (1/K) Σ_k M T*_k L_{k-1}, K = counted units of all chains.
-        double inv = 1.0 / (double(m_counted) * double(m_chains.size()) * double(m_perChain));
+        // Normal iteration: P̃ = M Le + (1/K) Σ_k M T*_k L_{k-1}, K = counted units of all
+        // chains; D-step: M Le + (D/K) Σ_k M T*_k Y_{k-1}, the average over walks.
+        double inv = double(m_walkLength) / double(m_counted);
         for (size_t i = 0; i < m_pixels; ++i)
             film[i] += Rgb(float(m_sum[3 * i] * inv), float(m_sum[3 * i + 1] * inv), float(m_sum[3 * i + 2] * inv));
         return film;
@@ -131,6 +155,7 @@ public:
 private:
     RenderSettings m_settings;
     LightOptions m_options;
+    int64_t m_walkLength = 1;  ///< D of D-step iteration (single ray only); 1 = normal
     std::string m_method, m_unitOfWork;
     size_t m_pixels = 0;
     int m_perChain = 1;
@@ -138,7 +163,8 @@ private:
     std::vector<std::vector<Splat>> m_splats;
     std::vector<double> m_sum;
     Film m_direct;
-    int64_t m_done = 0, m_counted = 0;
+    std::vector<int64_t> m_countedNow;  ///< per chain, units counted in the last iterate()
+    int64_t m_done = 0, m_counted = 0;  ///< m_counted: units of all chains in the image
 };
 
 }  // namespace
@@ -150,7 +176,7 @@ std::unique_ptr<Integrator> makeSingleRayIntegrator(const Scene& scene, const Re
     std::vector<SingleRayChain> chains;
     if (points) {
         method += ", points from sequence " + points->name();
-        chains.emplace_back(scene, std::move(points));
+        chains.emplace_back(scene, std::move(points), options.walkLength);
     }
     return std::make_unique<ChainIntegrator<SingleRayChain>>(
         scene, settings, options, method, "transport rays (+1 shadow ray to the eye each)", std::move(chains));
@@ -158,6 +184,7 @@ std::unique_ptr<Integrator> makeSingleRayIntegrator(const Scene& scene, const Re
 
 std::unique_ptr<Integrator> makeLightTracer(const Scene& scene, const RenderSettings& settings,
                                             const LightOptions& options) {
+    RB_CHECK(options.walkLength <= 1);  // independent walks have no iteration scheme
     return std::make_unique<ChainIntegrator<LightPathChain>>(
         scene, settings, options, "lighttrace (independent light paths, Russian roulette)",
         "light paths (a shadow ray to the eye per vertex)");

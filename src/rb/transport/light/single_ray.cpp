@@ -1,17 +1,22 @@
 #include "rb/transport/light/single_ray.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace rb {
 
-SingleRayChain::SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream)
-    : m_scene(&scene), m_rng(seed, stream), m_emittedLum(sourcePower(scene).luminance()) {}
+SingleRayChain::SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream, int walkLength)
+    : m_scene(&scene), m_rng(seed, stream), m_walkLength(std::max(1, walkLength)),
+      m_emittedLum(sourcePower(scene).luminance()) {}
 
-SingleRayChain::SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points)
-    : m_scene(&scene), m_rng(0, 0), m_points(std::move(points)), m_emittedLum(sourcePower(scene).luminance()) {}
+SingleRayChain::SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points, int walkLength)
+    : m_scene(&scene), m_rng(0, 0), m_points(std::move(points)), m_walkLength(std::max(1, walkLength)),
+      m_emittedLum(sourcePower(scene).luminance()) {}
 
 std::optional<Splat> SingleRayChain::step() {
     if (!(m_emittedLum > 0)) return std::nullopt;  // nothing emits: L = 0 beyond M·Le
+    const bool walkStart = atWalkStart();
+    ++m_steps;
 
     // Φ_{n+1} = Φe + Φ_n ⊙ a(x_n, ω_n) and q = lum Φe / lum Φ_{n+1} [SK98 §4; header].
     Rgb continued;
@@ -29,7 +34,16 @@ std::optional<Splat> SingleRayChain::step() {
 
     std::optional<Ray> ray;
     Rgb power;
-    if (!m_point || continuedLum <= 0 || draw1(0) < q) {
+    if (!walkStart) {
+        // Inside a D-step walk: no emission; the point's power goes on, or, if
+        // its light has left the scene, nothing is carried until the next walk.
+        if (!m_point) return std::nullopt;
+        const float uLobe = draw1(1);
+        if (std::optional<ScatterRay> s = scatterFrom(*m_point, uLobe, draw2(4))) {
+            ray = s->ray;
+            power = m_point->power * s->weight;
+        }
+    } else if (!m_point || continuedLum <= 0 || draw1(0) < q) {
         ++m_stats.walks;
         const float uPatch = draw1(1);
         const Vec2 uPoint = draw2(2);

@@ -41,14 +41,27 @@ namespace rb {
 class SingleRayChain {
 public:
     /// The chain's random numbers come from rb::Rng(seed, stream) only.
-    SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream);
+    SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream, int walkLength = 1);
     /// The chain's randomization points come from `points`, one 6-D point per
     /// step [SK98 §6.1; DESIGN §4]: (branch, patch or lobe, point on the patch
     /// (2), direction (2)); a scatter step leaves the point's coordinates unused.
-    SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points);
+    SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points, int walkLength = 1);
 
     /// One step: choose the ray, trace it, return the splat of the point it hit.
+    /// D-step iteration (walkLength D > 1) [SK98 §2.1.2, eq. 23]: only a step at
+    /// a walk start (every D-th) may restart at the emitters, by the rule above;
+    /// the others carry the point on with certainty, Φ_{n+1} = Φ_n ⊙ f cos/p c_s,
+    /// so the emission enters once per walk together with the last bounce of the
+    /// previous one. The image then weights every splat by D (light.h).
     std::optional<Splat> step();
+    /// Whether the next step starts a walk (always for normal iteration).
+    bool atWalkStart() const { return m_steps % m_walkLength == 0; }
+    /// Burn-in: true from the first walk start at or after the first call with
+    /// `estimating` on; the step that follows is then counted in the image.
+    bool countsNextStep(bool estimating) {
+        if (estimating && !m_estimating && atWalkStart()) m_estimating = true;
+        return m_estimating;
+    }
 
     bool hasPoint() const { return m_point.has_value(); }
     /// The point holding the chain's power, if any.
@@ -64,6 +77,9 @@ private:
     const Scene* m_scene;
     Rng m_rng;
     std::unique_ptr<PointSequence> m_points;  ///< null: the numbers come from m_rng
+    int64_t m_walkLength = 1;
+    int64_t m_steps = 0;
+    bool m_estimating = false;
     float m_emittedLum;
     std::optional<LightVertex> m_point;
     ChainStats m_stats;
