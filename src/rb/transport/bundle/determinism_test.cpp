@@ -51,5 +51,23 @@ TEST(Determinism, SameSeedGivesBitIdenticalImagesForAnyThreadCount) {
         }
 }
 
+TEST(Determinism, IterationSchemesAreBitIdenticalForAnyThreadCount) {
+    LoadOptions lo;
+    lo.targetPatches = 3000;
+    lo.width = lo.height = 24;
+    auto scene = loadScene("cornell", lo);  // diffuse: semi-iteration applies
+    for (auto scheme : {BundleOptions::Scheme::Semi, BundleOptions::Scheme::DStep})
+        for (auto direct : {BundleOptions::Direct::Shadow, BundleOptions::Direct::Bundle}) {
+            BundleOptions o;
+            o.scheme = scheme;
+            o.walkLength = 3;
+            o.direct = direct;
+            Film one = render(*scene, o, 5, 1, 12);
+            Film two = render(*scene, o, 5, 2, 12);
+            expectIdentical(one, two, schemeName(scheme).c_str());
+            EXPECT_TRUE(one.allFinite());
+        }
+}
+
 }  // namespace
 }  // namespace rb
