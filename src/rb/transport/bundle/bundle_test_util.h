@@ -107,16 +107,19 @@ inline Film average(const std::vector<Film>& films, size_t from, size_t to) {
 struct WallStats {
     double mean = 0, standardError = 0;
 };
+/// Mean of the channel averages over the pixels whose object is `object` (0 if none).
+inline double wallMean(const Film& f, const std::vector<int>& obj, int object) {
+    double s = 0;
+    int n = 0;
+    for (size_t p = 0; p < obj.size(); ++p)
+        if (obj[p] == object) s += double(f[p].average()), ++n;
+    return s / std::max(1, n);
+}
+
 /// Mean over a wall's pixels, and its standard error from the spread of the chains.
 inline WallStats wallStats(const std::vector<Film>& chains, const std::vector<int>& obj, int object) {
     std::vector<double> m;
-    for (const Film& f : chains) {
-        double s = 0;
-        int n = 0;
-        for (size_t p = 0; p < obj.size(); ++p)
-            if (obj[p] == object) s += double(f[p].average()), ++n;
-        m.push_back(s / std::max(1, n));
-    }
+    for (const Film& f : chains) m.push_back(wallMean(f, obj, object));
     WallStats w;
     for (double x : m) w.mean += x / double(m.size());
     double s2 = 0;

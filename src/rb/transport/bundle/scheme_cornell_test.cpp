@@ -45,13 +45,6 @@ TEST(Schemes, SemiAndDStepAgreeWithNormalIterationOnTheCornellBox) {
         for (int c = 0; c < chains; ++c) films.push_back(test::runChain(*scene, options(s), 300 + c, K, M));
         return films;
     };
-    auto objectMean = [&](const Film& f, const std::vector<int>& ids, int object) {
-        double sum = 0;
-        int n = 0;
-        for (size_t p = 0; p < ids.size(); ++p)
-            if (ids[p] == object) sum += double(f[p].average()), ++n;
-        return n > 0 ? sum / n : 0.0;
-    };
     // Chain c of every scheme has the same seed, hence the same directions and
     // raster: the per-chain differences are paired, and their spread is the
     // honest (and smaller) error of the difference of the means.
@@ -60,8 +53,8 @@ TEST(Schemes, SemiAndDStepAgreeWithNormalIterationOnTheCornellBox) {
         std::vector<double> diff;
         double base = 0;
         for (int c = 0; c < chains; ++c) {
-            double ma = objectMean(a[size_t(c)], ids, object);
-            diff.push_back(objectMean(b[size_t(c)], ids, object) - ma);
+            double ma = test::wallMean(a[size_t(c)], ids, object);
+            diff.push_back(test::wallMean(b[size_t(c)], ids, object) - ma);
             base += ma / chains;
         }
         return std::make_pair(test::meanAndError(diff), base);

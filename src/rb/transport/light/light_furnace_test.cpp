@@ -47,11 +47,13 @@ std::unique_ptr<Scene> furnace(const FurnaceCase& c) {
 
 bool centre(int x, int y) { return std::abs(2 * x + 1 - kRes) < kRes / 2 && std::abs(2 * y + 1 - kRes) < kRes / 2; }
 
-void expectFurnace(test::LightMethod method, const FurnaceCase& c, int raysPerIteration) {
+/// walkLength D > 1: D-step iteration of operator A (single ray only).
+void expectFurnace(test::LightMethod method, const FurnaceCase& c, int raysPerIteration, int walkLength = 1) {
     auto scene = furnace(c);
     LightOptions options;
     options.chains = 8;
     options.raysPerIteration = raysPerIteration;
+    options.walkLength = walkLength;
     std::vector<double> all, inner, outer;
     for (int s = 0; s < kSeeds; ++s) {
         Film film = test::renderLight(method, *scene, 1000 + uint64_t(s), options, kIterations);
@@ -62,11 +64,17 @@ void expectFurnace(test::LightMethod method, const FurnaceCase& c, int raysPerIt
     }
     double rho = c.albedo, le = c.emission;
     double expected = le / (1 - rho);
-    if (method == test::LightMethod::SingleRay) {
+    const double steps = double(raysPerIteration) * kIterations;
+    if (method == test::LightMethod::SingleRay && walkLength == 1) {
         // Normal iteration over M steps per chain misses (k-1)/M of bounce k:
         // Σ_k (k-1) ρ^k Le / M = Le ρ²/((1-ρ)² M) [DESIGN §1, energy defect].
-        double steps = double(raysPerIteration) * kIterations;
         expected -= le * rho * rho / ((1 - rho) * (1 - rho) * steps);
+    } else if (method == test::LightMethod::SingleRay) {
+        // D-step: walk w (0-based) holds bounces 0..(w+1)D, so the average over
+        // the W = M/D walks misses ρ^{(w+1)D+1}/(1-ρ)·Le on average.
+        const int walks = int(steps) / walkLength;
+        for (int w = 0; w < walks; ++w)
+            expected -= std::pow(rho, (w + 1) * walkLength + 1) / (1 - rho) * le / walks;
     }
     struct Region {
         const char* name;
@@ -98,35 +106,13 @@ TEST(LightFurnace, LightTracerMatchesLeOverOneMinusRhoBright) {
 }
 
 // D-step iteration of operator A [SK98 §2.1.2]: emission enters only every D
-// steps and the image weights each splat by D. Its energy defect here is the
-// average over walks of ρ^{(w+1)D+1}/(1-ρ)·Le, a few 1e-6 of the answer at
-// 40,000 steps per chain; a missing factor D would give Le + (L-Le)/D.
-TEST(LightFurnace, SingleRayDStepMatchesLeOverOneMinusRho) {
-    for (const FurnaceCase c : {FurnaceCase{0.5, 0.5}, FurnaceCase{0.8, 0.2}}) {
-        auto scene = furnace(c);
-        const int D = 4;
-        std::vector<double> all;
-        for (int s = 0; s < kSeeds; ++s) {
-            RenderSettings settings;
-            settings.seed = 500 + uint64_t(s);
-            LightOptions options;
-            options.chains = 8;
-            options.raysPerIteration = 2000;
-            options.walkLength = D;
-            auto integrator = makeSingleRayIntegrator(*scene, settings, options);
-            for (int i = 0; i < kIterations; ++i) integrator->iterate(i);
-            all.push_back(test::regionMean(integrator->image(), [](int, int) { return true; }));
-        }
-        const double rho = c.albedo, le = c.emission;
-        const int walks = 2000 * kIterations / D;
-        double defect = 0;
-        for (int w = 0; w < walks; ++w) defect += std::pow(rho, (w + 1) * D + 1) / (1 - rho) * le / walks;
-        const double expected = le / (1 - rho) - defect;
-        test::MeanAndError e = test::meanAndError(all);
-        std::printf("  rho %.1f D=%d: mean %.5f ± %.5f (expected %.5f)\n", rho, D, e.mean, e.stdError, expected);
-        EXPECT_LT(kSigmas * e.stdError, 0.03 * expected);
-        EXPECT_NEAR(e.mean, expected, kSigmas * e.stdError);
-    }
+// steps and the image weights each splat by D; a missing factor D would give
+// Le + (L-Le)/D. Its energy defect is a few 1e-6 of the answer here.
+TEST(LightFurnace, SingleRayDStepMatchesLeOverOneMinusRhoHalf) {
+    expectFurnace(test::LightMethod::SingleRay, {0.5, 0.5}, 2000, 4);
+}
+TEST(LightFurnace, SingleRayDStepMatchesLeOverOneMinusRhoBright) {
+    expectFurnace(test::LightMethod::SingleRay, {0.8, 0.2}, 2000, 4);
 }
 
 TEST(LightChain, DStepCountsFromTheFirstWalkStartAfterBurnIn) {
