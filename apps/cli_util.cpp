@@ -70,7 +70,7 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--method", settings.method, "bundle (default), path, light or lighttrace");
     app.add_option("--seed", settings.seed, "Random seed; the same seed and thread count give the same image");
     app.add_option("--sequence", options.sequence,
-                   "bundle, light: source of randomization points (pcg, rand, drand48, halton, hammersley, pin, "
+                   "bundle, light: source of randomization points (bundle default strata, light default pcg; rand, drand48, halton, hammersley, pin, "
                    "sobol-owen, halton-cp); light then runs one chain");
     app.add_option("--threads", settings.threads, "Worker threads (0 = all cores)");
     app.add_option("--burn-in", settings.burnIn, "Discard the first K iterations (stochastic iteration)");
@@ -81,9 +81,22 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--map-resolution", options.bundle.mapResolution,
                    "bundle: visibility map N x N (0 = from the patch count)");
     app.add_option("--eye", eye, "bundle: image estimate, phong (default) or per-patch");
+    app.add_option("--gather", gather, "bundle: incoming light of the image estimate, line (default: at each "
+                                       "visible point, from the map's lines near it) or patch (the patch's average)");
+    app.add_option("--gather-radius", options.bundle.gatherRadius,
+                   "bundle: --gather line: radius in map pixels of the first estimate; it shrinks as n^(-1/6)");
+    app.add_option("--gather-every", options.bundle.gatherEvery,
+                   "bundle: --gather line: gather at the visible points in every K-th iteration only");
+    app.add_option("--gather-shrink", options.bundle.gatherShrink,
+                   "bundle: --gather line: the gather's correction enters with weight N/(N+n0) after N iterations");
     app.add_option("--eye-samples", options.bundle.eyeSamplesPerPixel, "bundle: item-buffer samples per pixel");
     app.add_option("--direct", direct, "bundle: direct light by shadow rays (shadow, default) or by the bundles "
                                        "alone (bundle, the paper's pure method)");
+    app.add_option("--eye-direct-every", options.bundle.eyeDirectEvery,
+                   "bundle: --direct shadow: the eye's shadow rays run in every K-th iteration only");
+    app.add_option("--average-direct", options.bundle.averageDirect,
+                   "bundle: --direct shadow: diffuse patches send the average of their shadow-ray estimates (on, "
+                   "default) or only this iteration's (off)");
     app.add_option("--scheme", scheme, "bundle: iteration scheme, normal (default), semi (diffuse scenes only) "
                                        "or dstep; light: normal or dstep");
     app.add_option("--walk-length", options.bundle.walkLength, "bundle, light: D of --scheme dstep (default 8)");
@@ -101,6 +114,8 @@ void MethodFlags::resolve() {
         throw InputError("--map-resolution: must be in [0, 8192]");
     if (options.bundle.eyeSamplesPerPixel < 1 || options.bundle.eyeSamplesPerPixel > 256)
         throw InputError("--eye-samples: must be in [1, 256]");
+    if (options.bundle.eyeDirectEvery < 1 || options.bundle.eyeDirectEvery > 1000000)
+        throw InputError("--eye-direct-every: must be in [1, 1000000]");
     if (options.path.maxDepth < 0) throw InputError("--max-depth: must be >= 0");
     if (options.light.chains < 0) throw InputError("--chains: must be >= 0");
     if (engine == "exact") options.bundle.engine = BundleOptions::Engine::Exact;
@@ -112,6 +127,14 @@ void MethodFlags::resolve() {
     if (eye == "phong") options.bundle.eye = BundleOptions::EyeEstimate::Phong;
     else if (eye == "per-patch") options.bundle.eye = BundleOptions::EyeEstimate::PerPatch;
     else throw InputError("--eye: unknown estimate \"" + eye + "\" (available: phong, per-patch)");
+    if (gather == "line") options.bundle.gather = BundleOptions::Gather::Line;
+    else if (gather == "patch") options.bundle.gather = BundleOptions::Gather::Patch;
+    else throw InputError("--gather: unknown mode \"" + gather + "\" (available: line, patch)");
+    requireFinite("--gather-radius", options.bundle.gatherRadius, 0);
+    requireFinite("--gather-shrink", options.bundle.gatherShrink, 0);
+    if (options.bundle.gatherEvery < 1 || options.bundle.gatherEvery > 1000000)
+        throw InputError("--gather-every: must be in [1, 1000000]");
+    if (options.bundle.gatherRadius > 16) throw InputError("--gather-radius: must be in [0, 16]");
     if (direct == "shadow") options.bundle.direct = BundleOptions::Direct::Shadow;
     else if (direct == "bundle") options.bundle.direct = BundleOptions::Direct::Bundle;
     else throw InputError("--direct: unknown mode \"" + direct + "\" (available: shadow, bundle)");

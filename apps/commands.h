@@ -31,6 +31,7 @@ struct CompareCommand {
     int run();
     CLI::App* app;
     std::string test, reference;
+    int blocks = 0;
 };
 
 struct ConvergeCommand {

@@ -15,16 +15,32 @@
 namespace rb {
 namespace {
 
-const Scene& cornell(int patches) {
-    static std::map<int, std::unique_ptr<Scene>> cache;
-    auto& s = cache[patches];
+const Scene& cornell(int patches, int resolution = 512) {
+    static std::map<std::pair<int, int>, std::unique_ptr<Scene>> cache;
+    auto& s = cache[{patches, resolution}];
     if (!s) {
         LoadOptions lo;
         lo.targetPatches = patches;
-        lo.width = lo.height = 512;
+        lo.width = lo.height = resolution;
         s = loadScene("cornell", lo);
     }
     return *s;
+}
+
+void report(benchmark::State& state, const BundleIteration& it, int64_t n);
+
+/// Times state's iterations of one chain, after 3 that warm the buffers.
+void measure(benchmark::State& state, const Scene& scene, const RenderSettings& settings,
+             const BundleOptions& options) {
+    BundleIteration it(scene, settings, options);
+    for (int i = 0; i < 3; ++i) it.step(true);
+    it.resetTimes();
+    int64_t n = 0;
+    for (auto _ : state) {
+        it.step(true);
+        ++n;
+    }
+    report(state, it, n);
 }
 
 /// Args: target patches, threads, engine (0 exact, 1 painter), eye samples per iteration (0 = all 4),
@@ -43,16 +59,25 @@ void BM_BundleIteration(benchmark::State& state) {
                                              BundleOptions::Scheme::DStep};
     options.scheme = schemes[state.range(5)];
     options.walkLength = 8;
-    BundleIteration it(scene, settings, options);
-    for (int i = 0; i < 3; ++i) it.step(true);  // warm the buffers
-    it.resetTimes();
-    int64_t n = 0;
-    for (auto _ : state) {
-        it.step(true);
-        ++n;
-    }
+    measure(state, scene, settings, options);
+}
+
+/// The Cornell box as `raybundle render cornell --resolution 256x256` runs it
+/// (10k patches, its own map resolution, 2 threads). Args: gather (0 line, the
+/// default; 1 patch), eye direct light every K-th iteration.
+void BM_DefaultCornell256(benchmark::State& state) {
+    const Scene& scene = cornell(10000, 256);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    RenderSettings settings;
+    BundleOptions options;
+    options.gather = state.range(0) == 0 ? BundleOptions::Gather::Line : BundleOptions::Gather::Patch;
+    options.eyeDirectEvery = int(state.range(1));
+    measure(state, scene, settings, options);
+}
+
+void report(benchmark::State& state, const BundleIteration& it, int64_t n) {
     const PhaseTimes& t = it.times();
-    state.counters["patches"] = double(scene.patches().size());
+    state.counters["patches"] = double(it.geometry().size());
     state.counters["raster_ms"] = 1e3 * t.raster / double(n);
     state.counters["transfer_ms"] = 1e3 * t.transfer / double(n);
     state.counters["reflect_ms"] = 1e3 * t.reflection / double(n);
@@ -62,6 +87,13 @@ void BM_BundleIteration(benchmark::State& state) {
     state.counters["B/patch"] = it.bytesPerPatch();
     state.counters["scratchMB"] = double(it.engineScratchBytes()) / 1e6;
 }
+
+BENCHMARK(BM_DefaultCornell256)
+    ->ArgNames({"patchGather", "directEvery"})
+    ->ArgsProduct({{0, 1}, {1, 8}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 
 BENCHMARK(BM_BundleIteration)
     ->ArgNames({"patches", "threads", "painter", "eyeSpi", "pureBundle", "scheme"})

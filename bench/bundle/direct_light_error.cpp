@@ -107,7 +107,10 @@ int main(int argc, char** argv) {
                 auto t1 = Clock::now();
                 int64_t n = 0;
                 auto more = [&] { return !iters.empty() ? n < int64_t(T) : since(t1) < T; };
-                while (more()) eye.accumulate(none, {0, 0, 1}, kTwoPi, true, n++, sums, &direct);
+                while (more()) {
+                    eye.accumulate(none, {0, 0, 1}, kTwoPi, true, n, sums, EyeDirectPass{&direct, n});
+                    ++n;
+                }
                 Film f(res, res);
                 for (size_t p = 0; p < f.size(); ++p)
                     for (int c = 0; c < 3; ++c) f[p][c] = float(sums[3 * p + c] / double(n));

@@ -114,11 +114,38 @@ Film readImage(const std::string& path) {
     throw InputError(FileLoc{path}, "not an OpenEXR or PFM image (unrecognised first bytes)");
 }
 
-ImageErrors compareImages(const Film& test, const Film& reference) {
+namespace {
+void requireSameSize(const Film& test, const Film& reference) {
     if (test.width() != reference.width() || test.height() != reference.height())
         throw InputError("image sizes differ: " + std::to_string(test.width()) + "x" + std::to_string(test.height()) +
                          " vs reference " + std::to_string(reference.width()) + "x" +
                          std::to_string(reference.height()));
+}
+}  // namespace
+
+std::vector<BlockError> blockErrors(const Film& test, const Film& reference, int size) {
+    requireSameSize(test, reference);
+    if (size < 1) throw InputError("block size must be >= 1, got " + std::to_string(size));
+    std::vector<BlockError> out;
+    for (int by = 0; by + size <= test.height(); by += size) {
+        for (int bx = 0; bx + size <= test.width(); bx += size) {
+            double diff = 0, ref = 0;
+            for (int y = by; y < by + size; ++y) {
+                for (int x = bx; x < bx + size; ++x) {
+                    for (int c = 0; c < 3; ++c) {
+                        diff += double(test.at(x, y)[c]) - double(reference.at(x, y)[c]);
+                        ref += double(reference.at(x, y)[c]);
+                    }
+                }
+            }
+            if (ref > 0) out.push_back({bx, by, diff / ref});
+        }
+    }
+    return out;
+}
+
+ImageErrors compareImages(const Film& test, const Film& reference) {
+    requireSameSize(test, reference);
     ImageErrors errors;
     if (test.size() == 0) return errors;
     double absDiff = 0, absRef = 0, sqDiff = 0, relSq = 0;

@@ -5,6 +5,7 @@
 #include "rb/image/film.h"
 
 #include <string>
+#include <vector>
 
 namespace rb {
 
@@ -23,5 +24,14 @@ struct ImageErrors {
 };
 /// Throws InputError if the sizes differ.
 ImageErrors compareImages(const Film& test, const Film& reference);
+
+/// Signed relative error Σ(t - r) / Σr (all channels) of one block of pixels.
+struct BlockError {
+    int x = 0, y = 0;       ///< the block's top-left pixel
+    double relative = 0;
+};
+/// The error of every size×size block that lies wholly inside the image and
+/// whose reference is not black, row by row. Throws InputError if the sizes differ.
+std::vector<BlockError> blockErrors(const Film& test, const Film& reference, int size);
 
 }  // namespace rb

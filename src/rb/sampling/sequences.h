@@ -163,4 +163,38 @@ std::unique_ptr<PointSequence> makeSequence(const std::string& name, uint64_t se
 /// Every name makeSequence accepts; "pcg" (the default) first.
 std::vector<std::string> sequenceNames();
 
+/// m and r of the registry's "strata": 8×8 = 64 strata per epoch, 3 streams,
+/// so that a short render still sees whole epochs (docs/experiments.md).
+inline constexpr int kEpochStrataPerSide = 8;
+inline constexpr int kEpochStrataStreams = 3;
+
+/// Stratified global directions for operator B (docs/algorithms.md,
+/// "Stratified directions"). A stream visits the m×m strata of the hemisphere
+/// of line axes (equal areas under uniformSphere) once per epoch, in a fresh
+/// random order, jittered inside each, and sends d to a random end of its
+/// axis, so every point is uniform on its own. r such streams, independent of
+/// each other, take turns: point n comes from stream n mod r. Two successive
+/// points therefore come from different streams and are independent, so the
+/// pairs (d_n, d_n+1) are exactly uniform, as normal iteration needs [SK98
+/// §2, §6.1]; only points r or more apart can be correlated (never the same
+/// stratum within an epoch). The image's first bounce, which reads one d per
+/// iteration, then integrates over stratified directions. Coordinates past
+/// the second are plain random.
+class EpochStrataSequence final : public PointSequence {
+public:
+    EpochStrataSequence(uint64_t seed, int strataPerSide, int streams);
+    void next(std::span<float> out) override;
+    std::string name() const override { return "strata"; }
+
+private:
+    struct Stream {
+        std::vector<uint32_t> order;
+        size_t next = 0;
+    };
+    Rng m_rng;
+    int m_side;
+    std::vector<Stream> m_streams;
+    size_t m_turn = 0;
+};
+
 }  // namespace rb

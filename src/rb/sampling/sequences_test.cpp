@@ -325,7 +325,7 @@ TEST(Sequences, UnknownNameThrowsInputErrorListingValidNames) {
     }
     const std::vector<std::string> all = sequenceNames();
     std::set<std::string> names(all.begin(), all.end());
-    EXPECT_EQ(names.size(), 8u);
+    EXPECT_EQ(names.size(), 9u);
     EXPECT_EQ(sequenceNames().front(), "pcg");
 }
 
@@ -333,6 +333,59 @@ TEST(Sequences, ToUnitFloatNeverReturnsOne) {
     EXPECT_LT(toUnitFloat(1.0 - 1e-12), 1.0f);
     EXPECT_LT(toUnitFloat(0x1.fffffffffffffp-1), 1.0f);
     EXPECT_EQ(toUnitFloat(0.5), 0.5f);
+}
+
+
+namespace {
+/// The axis stratum of a strata point: fold the lower hemisphere onto the upper.
+uint32_t axisStratum(Vec2 p, int side) {
+    const double u = p.x < 0.5f ? 2.0 * double(p.x) : 2.0 * (double(p.x) - 0.5);
+    return uint32_t(u * side) + uint32_t(side) * uint32_t(double(p.y) * side);
+}
+}  // namespace
+
+TEST(EpochStrata, EveryEpochOfEveryStreamVisitsEachStratumOnce) {
+    const int side = 4, streams = 3, K = side * side, epochs = 5;
+    EpochStrataSequence seq(7, side, streams);
+    std::vector<std::vector<int>> count(size_t(streams), std::vector<int>(size_t(K), 0));
+    for (int e = 0; e < epochs; ++e) {
+        for (int i = 0; i < K * streams; ++i) {
+            Vec2 p = seq.next2D();
+            ASSERT_TRUE(p.x >= 0 && p.x < 1 && p.y >= 0 && p.y < 1);
+            ++count[size_t(i % streams)][axisStratum(p, side)];
+        }
+        for (const auto& c : count)
+            for (int k = 0; k < K; ++k) EXPECT_EQ(c[size_t(k)], e + 1) << "stratum " << k << " after epoch " << e;
+    }
+}
+
+TEST(EpochStrata, SuccessivePointsAreIndependentAndBothEndsOfAnAxisEqual) {
+    // Exact pair uniformity means that two successive points share an axis
+    // stratum with probability 1/K; a single stream would never (probability 0).
+    const int side = 8, K = side * side, n = 200000;
+    EpochStrataSequence seq(11, side, 3);
+    Vec2 prev = seq.next2D();
+    int same = 0, lower = 0;
+    for (int i = 0; i < n; ++i) {
+        Vec2 p = seq.next2D();
+        same += axisStratum(p, side) == axisStratum(prev, side);
+        lower += p.x >= 0.5f;
+        prev = p;
+    }
+    const double q = 1.0 / K, sdSame = std::sqrt(n * q * (1 - q)), sdHalf = std::sqrt(n * 0.25);
+    EXPECT_NEAR(double(same), n * q, 5 * sdSame);
+    EXPECT_GT(double(same), n * q - 5 * sdSame);  // power: 0 (one stream) is 27 sd away
+    EXPECT_NEAR(double(lower), n * 0.5, 5 * sdHalf);
+    EpochStrataSequence single(11, side, 1);
+    prev = single.next2D();
+    int sameSingle = 0;
+    for (int i = 0; i < K * 10; ++i) {
+        Vec2 p = single.next2D();
+        // Within an epoch a stream never repeats a stratum; only across an epoch boundary it may.
+        if ((i + 1) % K != 0) sameSingle += axisStratum(p, side) == axisStratum(prev, side);
+        prev = p;
+    }
+    EXPECT_EQ(sameSingle, 0);
 }
 
 }  // namespace rb

@@ -11,6 +11,7 @@ rb_module(NAME bundle
     reflection.cpp
     semi_iteration.cpp
     item_buffer.cpp
+    eye_gather.cpp
     eye_estimate.cpp
     bundle_iteration.cpp
     bundle_integrator.cpp

@@ -28,6 +28,23 @@ struct BundleOptions {
     /// Phong: BSDF and shading normal at each pixel's visible point (item buffer);
     /// PerPatch: one eye radiance per patch, smoothed over the vertices.
     enum class EyeEstimate { Phong, PerPatch } eye = EyeEstimate::Phong;
+    /// Where the Phong estimate reads the incoming radiance from (eye_gather.h).
+    /// Line: at each visible point, from the map's lines that pass within the
+    /// gather radius of it, as a correction of the patch average (the exact
+    /// engine; the painter's keeps Patch). Patch: the patch's average I_i,
+    /// constant over the patch.
+    enum class Gather { Line, Patch } gather = Gather::Line;
+    /// The gather radius of the first estimate, in map pixels; it shrinks with
+    /// the estimates (gatherRadius()). Below ~0.7 only the nearest line is read.
+    float gatherRadius = 0.5f;
+    /// The gather runs in every k-th estimate only, as a correction averaged on
+    /// its own (EyeGatherPass): it costs about as much as the transfer.
+    int gatherEvery = 8;
+    /// The image adds the correction's average with weight N/(N + n0) after N
+    /// estimates: early on, the correction's noise would cost more than the
+    /// patch bias it removes; the weight tends to 1, so the image converges to
+    /// the per-point estimate (docs/algorithms.md). 0 = weight 1 throughout.
+    float gatherShrink = 1000;
     /// Item-buffer samples per pixel (jittered, stratified when a square). Their
     /// jitter is fixed for the whole run, so they are the antialiasing of the
     /// image: with 4, the light's and the blocks' edges keep the relative L1 of
@@ -53,6 +70,14 @@ struct BundleOptions {
     /// bundle estimate is nearly as good as a shadow ray and the emitted power is
     /// everywhere, while a small light (Cornell: a ≈ 0.01) needs the shadow rays.
     float shadowAreaFraction = 0.2f;
+    /// With Direct::Shadow: the eye's shadow rays run in every k-th estimate
+    /// only, averaged on their own. They cost most of an iteration, and the
+    /// direct light they find converges faster than the bundles' indirect
+    /// light, so fewer of them lower the error per second (docs/experiments.md).
+    int eyeDirectEvery = 1;
+    /// With Direct::Shadow: diffuse patches send the average of all their
+    /// shadow-ray estimates so far, not only this iteration's (DirectAverage).
+    bool averageDirect = true;
     /// How the iterations are combined [SK98 §2.1; DESIGN §1; docs/algorithms.md].
     /// Normal: L_n = Le + T*_n L_{n-1}, the image is the average of the n estimates.
     /// Semi: the radiance carried on is itself the running average,
@@ -79,7 +104,8 @@ std::string schemeName(BundleOptions::Scheme scheme);
 int defaultMapResolution(size_t patches);
 
 /// The ray-bundle integrator. `directions` supplies the global directions
-/// (uniformSphere(next2D())); nullptr = PcgSequence(settings.seed). The raster
+/// (uniformSphere(next2D())); nullptr = the stratified epochs of
+/// EpochStrataSequence(settings.seed) (sequences.h). The raster
 /// rotation and shift come from a separate Rng(settings.seed, own stream), so
 /// that sequence experiments change only the directions (DESIGN §4).
 std::unique_ptr<Integrator> makeBundleIntegrator(const Scene& scene, const RenderSettings& settings,

@@ -17,7 +17,7 @@ public:
     BundleIntegrator(const Scene& scene, const RenderSettings& settings, const BundleOptions& options,
                      std::unique_ptr<PointSequence> directions)
         : m_burnIn(settings.burnIn),
-          m_sequenceName(directions ? directions->name() : std::string("pcg")),
+          m_sequenceName(directions ? directions->name() : std::string("strata")),
           m_iteration(scene, settings, options, std::move(directions)) {}
 
     void iterate(int64_t index) override {

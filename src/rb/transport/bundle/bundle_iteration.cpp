@@ -2,12 +2,14 @@
 
 #include "rb/core/check.h"
 #include "rb/core/error.h"
+#include "rb/sampling/sequences.h"
 #include "rb/sampling/warp.h"
 #include "rb/transport/bundle/reflection.h"
 
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <optional>
 
 namespace rb {
 
@@ -56,7 +58,8 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
       m_mapResolution(options.mapResolution > 0 ? options.mapResolution
                                                 : defaultMapResolution(scene.patches().size())),
       m_geometry(sceneGeometry(scene, options)),
-      m_directions(directions ? std::move(directions) : std::make_unique<PcgSequence>(settings.seed)),
+      m_directions(directions ? std::move(directions) : std::make_unique<EpochStrataSequence>(
+                                                   settings.seed, kEpochStrataPerSide, kEpochStrataStreams)),
       m_rasterRng(settings.seed, kRasterStream),
       m_engine(options.engine == BundleOptions::Engine::Exact ? makeExactEngine() : makePainterEngine()),
       m_eye(scene, m_geometry, options, settings.seed) {
@@ -72,12 +75,19 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     m_L.resize(n);
     m_I.resize(n);
     m_sums.assign(3 * size_t(m_eye.width()) * size_t(m_eye.height()), 0.0);
+    if (m_direct) m_directSums.assign(m_sums.size(), 0.0);
+    if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSums.assign(m_sums.size(), 0.0);
+    if (options.gatherEvery < 1)
+        throw InputError("gather-every: must be >= 1, got " + std::to_string(options.gatherEvery));
+    if (options.eyeDirectEvery < 1)
+        throw InputError("eye-direct-every: must be >= 1, got " + std::to_string(options.eyeDirectEvery));
     // L_0 = Le (transported part, plus the direct light D), known along the
     // first pair ±d_1 only.
     m_d = uniformSphere(m_directions->next2D());
     PatchIncoming none;
     none.resize(n);
-    if (m_direct) m_direct->patchDirect(m_d, 0, m_D);
+    DirectAverage* average = m_options.averageDirect ? &m_directAverage : nullptr;
+    if (m_direct) m_direct->patchDirect(m_d, 0, m_D, average);
     reflect(m_geometry, none, m_d, m_d, m_weight, m_options.twoWay, m_L, m_direct ? &m_D : nullptr);
 }
 
@@ -108,8 +118,21 @@ void BundleIteration::step(bool estimateImage) {
     // 4. Image estimate from I, before I is reflected away.
     if (estimateImage) {
         auto t0 = Clock::now();
-        m_eye.accumulate(m_I, m_d, float(D) * m_weight, m_options.twoWay, m_estimates, m_sums, m_direct.get());
+        const LineIndex* lines = m_options.gather == BundleOptions::Gather::Line ? m_engine->lines() : nullptr;
+        std::optional<GatherLines> lineSet;
+        EyeGatherPass gather;
+        if (lines && m_estimates % m_options.gatherEvery == 0) {
+            lineSet.emplace(*lines, map, m_geometry, m_L, m_scene.environment(),
+                            gatherRadius(m_options.gatherRadius, m_gatherEstimates));
+            gather = {&*lineSet, &m_gatherSums};
+        }
+        EyeDirectPass direct;
+        if (m_direct && m_estimates % m_options.eyeDirectEvery == 0)
+            direct = {m_direct.get(), m_directEstimates, &m_directSums};
+        m_eye.accumulate(m_I, m_d, float(D) * m_weight, m_options.twoWay, m_estimates, m_sums, direct, gather);
+        if (gather.lines) ++m_gatherEstimates;
         ++m_estimates;
+        if (direct.light) ++m_directEstimates;
         m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
     }
 
@@ -119,7 +142,7 @@ void BundleIteration::step(bool estimateImage) {
     const bool withSource = (m_iterations + 1) % D == 0;
     if (m_direct && withSource) {
         auto t2 = Clock::now();
-        m_direct->patchDirect(next, m_iterations + 1, m_D);
+        m_direct->patchDirect(next, m_iterations + 1, m_D, m_options.averageDirect ? &m_directAverage : nullptr);
         m_times.direct += std::chrono::duration<double>(Clock::now() - t2).count();
     }
     auto t1 = Clock::now();
@@ -140,11 +163,31 @@ Film BundleIteration::image() const {
     Film film(m_eye.width(), m_eye.height());
     if (m_estimates == 0) return film;
     const double inv = 1.0 / double(m_estimates);
+    const double invDirect = m_directEstimates > 0 ? 1.0 / double(m_directEstimates) : 0.0;
+    // The correction enters with weight N/(N + n0) (BundleOptions::gatherShrink).
+    const double n0 = double(m_options.gatherShrink);
+    const double invGather = m_gatherEstimates > 0
+                                 ? double(m_estimates) / (double(m_estimates) + n0) / double(m_gatherEstimates)
+                                 : 0.0;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, film.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t p = r.begin(); p != r.end(); ++p)
-            film[p] = Rgb(float(m_sums[3 * p] * inv), float(m_sums[3 * p + 1] * inv), float(m_sums[3 * p + 2] * inv));
+        for (size_t p = r.begin(); p != r.end(); ++p) {
+            double c[3];
+            for (int k = 0; k < 3; ++k) {
+                c[k] = m_sums[3 * p + k] * inv;
+                if (invDirect > 0) c[k] += m_directSums[3 * p + k] * invDirect;
+                if (invGather > 0) c[k] += m_gatherSums[3 * p + k] * invGather;
+            }
+            film[p] = Rgb(float(c[0]), float(c[1]), float(c[2]));
+        }
     }, tbb::simple_partitioner());
     return film;
+}
+
+std::vector<BundleIteration::ImagePart> BundleIteration::imageParts() const {
+    std::vector<ImagePart> parts{{&m_sums, m_estimates}};
+    if (!m_directSums.empty()) parts.push_back({&m_directSums, m_directEstimates});
+    if (!m_gatherSums.empty()) parts.push_back({&m_gatherSums, m_gatherEstimates});
+    return parts;
 }
 
 double BundleIteration::bytesPerPatch() const {
@@ -152,7 +195,8 @@ double BundleIteration::bytesPerPatch() const {
     if (n == 0) return 0;
     size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
                     m_D.plus.capacity() + m_D.minus.capacity() + m_average.front.capacity() +
-                    m_average.back.capacity()) *
+                    m_average.back.capacity() + m_directAverage.front.capacity() +
+                    m_directAverage.back.capacity()) *
                    sizeof(Rgb);
     bytes += m_geometry.frames.capacity() * sizeof(Frame) + m_geometry.invArea.capacity() * sizeof(float) +
              m_geometry.material.capacity() * sizeof(uint32_t);

@@ -39,8 +39,16 @@ public:
     /// The average of the image estimates so far (black before the first).
     Film image() const;
     int64_t estimates() const { return m_estimates; }
-    /// Sum of the image estimates so far (r, g, b per pixel, row-major).
-    const std::vector<double>& imageSums() const { return m_sums; }
+    /// One additive part of the image: the sum (r, g, b per pixel, row-major) of
+    /// the estimates that included it, and their count. The image is the sum
+    /// of the parts' averages (the gather correction's scaled, image()).
+    struct ImagePart {
+        const std::vector<double>* sums;
+        int64_t count;
+    };
+    /// The bundle estimate with emission, then, where present, the eye's direct
+    /// light and the per-point gather's correction.
+    std::vector<ImagePart> imageParts() const;
     int imageWidth() const { return m_eye.width(); }
     int imageHeight() const { return m_eye.height(); }
     int64_t iterations() const { return m_iterations; }
@@ -63,7 +71,9 @@ public:
     static constexpr size_t kStateBytesPerPatch = 4 * sizeof(Rgb);
     /// Fragment lists / id buffer, which scale with the map, not the patches.
     size_t engineScratchBytes() const { return m_engine->scratchBytes(); }
-    size_t imageBytes() const { return m_eye.bytes() + m_sums.capacity() * sizeof(double); }
+    size_t imageBytes() const {
+        return m_eye.bytes() + (m_sums.capacity() + m_directSums.capacity() + m_gatherSums.capacity()) * sizeof(double);
+    }
 
 private:
     MapFrame nextMapFrame();
@@ -79,13 +89,18 @@ private:
     EyeEstimator m_eye;
     std::unique_ptr<DirectLight> m_direct;  ///< null unless some emitter is served by shadow rays
     PatchRadiance m_D;                      ///< D_i(±d) of the current pair
+    DirectAverage m_directAverage;          ///< BundleOptions::averageDirect
     SideRadiance m_average;                 ///< Scheme::Semi: the running average L_n, per side
 
     Vec3 m_d;
     PatchRadiance m_L;
     PatchIncoming m_I;
-    std::vector<double> m_sums;
+    std::vector<double> m_sums;          ///< the bundle estimate (with emission) of every pixel
+    std::vector<double> m_directSums;    ///< the eye's shadow-ray direct light, its own count
+    std::vector<double> m_gatherSums;    ///< the per-point gather's corrections, their own count
     int64_t m_estimates = 0;
+    int64_t m_directEstimates = 0;
+    int64_t m_gatherEstimates = 0;
     int64_t m_iterations = 0;
     PhaseTimes m_times;
 };

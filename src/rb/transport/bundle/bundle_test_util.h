@@ -48,14 +48,29 @@ struct BatchMeans {
 inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int length) {
     for (int i = 0; i < burnIn; ++i) it.step(false);
     BatchMeans out;
-    std::vector<double> previous(it.imageSums().size(), 0.0);
+    // Each part of the image (bundle, eye direct, gather correction) is
+    // averaged over the batch's estimates of that part; the gather correction
+    // enters with weight 1, its limit (BundleIteration::image()).
+    std::vector<std::vector<double>> previous;
+    std::vector<int64_t> previousCount;
+    for (const auto& part : it.imageParts()) {
+        previous.emplace_back(part.sums->size(), 0.0);
+        previousCount.push_back(part.count);
+    }
     for (int b = 0; b < batches; ++b) {
         for (int i = 0; i < length; ++i) it.step(true);
-        const std::vector<double>& now = it.imageSums();
         Film batch(it.imageWidth(), it.imageHeight());
-        for (size_t p = 0; p < batch.size(); ++p)
-            for (int c = 0; c < 3; ++c) batch[p][c] = float((now[3 * p + c] - previous[3 * p + c]) / length);
-        previous = now;
+        const auto parts = it.imageParts();
+        for (size_t k = 0; k < parts.size(); ++k) {
+            const std::vector<double>& now = *parts[k].sums;
+            const int64_t n = parts[k].count - previousCount[k];
+            if (n > 0)
+                for (size_t p = 0; p < batch.size(); ++p)
+                    for (int c = 0; c < 3; ++c)
+                        batch[p][c] += float((now[3 * p + c] - previous[k][3 * p + c]) / double(n));
+            previous[k] = now;
+            previousCount[k] = parts[k].count;
+        }
         out.batches.push_back(batch);
     }
     return out;

@@ -128,7 +128,8 @@ TEST(CornellSlow, BundleMatchesPathTracerOnGlossyBox) { compareWithPathTracer("c
 // and the issue's fixed targets (relative L1 ≤ 5%, every wall mean within 2%).
 // The L1 here is against a path tracer of kChains × kPathSpp spp, whose own
 // noise is part of it (printed as "path").
-constexpr int kShadowIterations = 400;
+// 800: at 400 the short block's chain spread (±1.6%) was close to the 2% target itself.
+constexpr int kShadowIterations = 800;
 
 TEST(CornellSlow, ShadowDirectMatchesPathTracerOnTessellatedBox) {
     auto [l1, wall] = compareWithPathTracer("cornell", {BundleOptions::Direct::Shadow, kShadowIterations});

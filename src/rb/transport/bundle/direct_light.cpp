@@ -72,10 +72,16 @@ DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, cons
     m_sampler = EmitterSampler(scene.patches(), shadow);
 }
 
-void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out) const {
+void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average) const {
     const size_t n = m_geometry.size();
     out.resize(n);
     if (m_sampler.empty()) return;
+    if (average) {
+        average->front.resize(n);
+        average->back.resize(n);
+        ++average->count;
+    }
+    const float invCount = average ? 1.0f / float(average->count) : 0.0f;
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t c = r.begin(); c != r.end(); ++c) {
@@ -86,17 +92,31 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out) con
                 const Patch& patch = m_geometry.patches[i];
                 Vec3 x = patch.point(uniformTriangle(rng.next2D()));
                 EmitterConnection e = connectToEmitter(m_sampler, x, rng);
-                if (!e.valid()) continue;
                 const Frame& f = m_geometry.frames[i];
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
-                Vec3 in = f.toLocal(e.wi), out1 = f.toLocal(d);
-                Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
-                if (fp.isBlack() && fm.isBlack()) continue;
-                if (m_scene.rays().occluded(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n))) continue;
-                // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA).
-                Rgb G = e.Le * (std::fabs(in.z) / e.pdfW);
-                out.plus[i] = fp * G;
-                out.minus[i] = fm * G;
+                const bool averaged = average && m.diffuse;
+                Rgb G;  // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
+                Vec3 in, out1 = f.toLocal(d);
+                if (e.valid()) {
+                    in = f.toLocal(e.wi);
+                    Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
+                    // A diffuse patch's E counts even where f is 0 toward ±d: the average serves all directions.
+                    if ((averaged || !fp.isBlack() || !fm.isBlack()) &&
+                        !m_scene.rays().occluded(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n))) {
+                        G = e.Le * (std::fabs(in.z) / e.pdfW);
+                        if (!averaged) {
+                            out.plus[i] = fp * G;
+                            out.minus[i] = fm * G;
+                        }
+                    }
+                }
+                if (!averaged) continue;
+                if (!G.isBlack()) (in.z > 0 ? average->front[i] : average->back[i]) += G;
+                // f·Ē on the side each of ±d leaves from.
+                const Rgb& toPlus = out1.z > 0 ? average->front[i] : average->back[i];
+                const Rgb& toMinus = out1.z > 0 ? average->back[i] : average->front[i];
+                out.plus[i] = (m.diffuseF * invCount) * toPlus;
+                out.minus[i] = (m.diffuseF * invCount) * toMinus;
             }
         }
     }, tbb::simple_partitioner());

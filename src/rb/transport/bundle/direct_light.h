@@ -37,6 +37,18 @@ namespace rb {
 Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit);
 
 
+/// Running sums of the patches' shadow-ray irradiance, per side of each
+/// diffuse patch. A diffuse patch's direct light is f·E whatever the
+/// direction, and E does not change between iterations, so the average of all
+/// its estimates so far is as unbiased as a fresh one and far less noisy: the
+/// lines then carry less of the senders' shadow-ray noise to the receivers.
+/// (The average is fixed by the first n estimates, not by the chain, so no
+/// energy defect comes with it, unlike semi-iteration's.)
+struct DirectAverage {
+    std::vector<Rgb> front, back;  ///< Σ of the E estimates arriving on each side
+    int64_t count = 0;
+};
+
 /// Which emitters the shadow rays serve, and the two direct-light estimators.
 class DirectLight {
 public:
@@ -53,7 +65,9 @@ public:
     ///   D_i(ωo) = f_i(ωl, ωo) Le |cos θ_i| cos θ_l / (|x−y|² pdfA(y)),
     /// unbiased for the patch average of T Le_S (x has density 1/A_i). RNG per
     /// (seed, iteration, chunk of kPatchChunk patches).
-    void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out) const;
+    /// With `average`, diffuse patches add this estimate of E to it and send
+    /// the average instead (DirectAverage); others keep the fresh estimate.
+    void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average = nullptr) const;
 
     /// (T Le_S) at the visible point of item sample s toward the eye: NEE on the
     /// shadow emitters, and for non-diffuse BSDFs also one BSDF-sampled ray,

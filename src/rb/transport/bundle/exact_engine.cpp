@@ -25,11 +25,12 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-class ExactEngine final : public VisibilityEngine {
+class ExactEngine final : public VisibilityEngine, public LineIndex {
 public:
     void transfer(const TransferJob& job, PatchIncoming& incoming, PhaseTimes& times) override {
         auto t0 = std::chrono::steady_clock::now();
         const int n = job.map.n;
+        m_n = n;
         const int bands = (n + kBandRows - 1) / kBandRows;
         const size_t patches = job.geometry.size();
         const size_t chunks = (patches + kPatchChunk - 1) / kPatchChunk;
@@ -56,12 +57,18 @@ public:
         return bytes;
     }
 
+    const LineIndex* lines() const override { return this; }
+
+    std::span<const LineHit> line(int x, int y) const override {
+        const Band& band = m_bands[size_t(y / kBandRows)];
+        const size_t p = size_t(y % kBandRows) * size_t(m_n) + size_t(x);
+        // After orderBand, start[p] is the end of pixel p's list (see the scatter).
+        const uint32_t begin = p == 0 ? 0 : band.start[p - 1], end = band.start[p];
+        return std::span<const LineHit>(band.entries.data() + begin, end - begin);
+    }
+
 private:
-    struct Entry {
-        float depth;
-        uint32_t patch;
-        LineFragment* fragment;
-    };
+    using Entry = LineHit;
     struct Band {
         std::vector<uint32_t> start;  // per pixel of the band, +1; counting sort
         std::vector<Entry> entries;
@@ -158,6 +165,7 @@ private:
     std::vector<Chunk> m_chunks;
     std::vector<std::span<LineFragment>> m_fragments;  // byBand of each chunk, for the gather
     std::vector<Band> m_bands;
+    int m_n = 0;
 };
 
 }  // namespace

@@ -37,9 +37,7 @@ size_t EyeEstimator::bytes() const {
            (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t);
 }
 
-Rgb EyeEstimator::phong(const ItemSample& s, const PatchIncoming& incoming, Vec3 d, float weight,
-                        bool twoWay) const {
-    if (s.patch == kNoPatch) return m_scene.environment();
+Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const {
     const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
     // Emission is one-sided about the geometric normal.
     Rgb P;
@@ -48,16 +46,16 @@ Rgb EyeEstimator::phong(const ItemSample& s, const PatchIncoming& incoming, Vec3
         // Lambert: f is constant on the eye's side of the shading frame, so only
         // the side of ±d matters — one dot product instead of a frame.
         float cosD = dot(s.normal, d);
-        if (cosD * s.cosEye < 0) P += (weight * m.diffuseF) * incoming.minus[s.patch];   // ωi = -d
-        if (twoWay && cosD * s.cosEye > 0) P += (weight * m.diffuseF) * incoming.plus[s.patch];
+        if (cosD * s.cosEye < 0) P += (weight * m.diffuseF) * Iminus;   // ωi = -d
+        if (twoWay && cosD * s.cosEye > 0) P += (weight * m.diffuseF) * Iplus;
         return P;
     }
     // BSDF in the shading frame at the exact point (Phong interpolation).
     Frame f(s.normal);
     Vec3 wo = f.toLocal(s.toEye);
     Vec3 in = f.toLocal(d);
-    P += weight * (evalBsdf(m, -in, wo) * incoming.minus[s.patch]);
-    if (twoWay) P += weight * (evalBsdf(m, in, wo) * incoming.plus[s.patch]);
+    P += weight * (evalBsdf(m, -in, wo) * Iminus);
+    if (twoWay) P += weight * (evalBsdf(m, in, wo) * Iplus);
     return P;
 }
 
@@ -131,39 +129,65 @@ void EyeEstimator::buildCornerNeighbours() {
 }
 
 void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
-                              std::vector<double>& sums, const DirectLight* direct) {
+                              std::vector<double>& sums, const EyeDirectPass& direct, const EyeGatherPass& gather) {
     const bool perPatch = m_options.eye == BundleOptions::EyeEstimate::PerPatch;
     if (perPatch) computePatchEye(incoming, d, weight, twoWay);
     const int W = m_items.width, H = m_items.height, S = m_items.samplesPerPixel;
     const int k = m_samplesPerIteration;
     const int first = int((round * int64_t(k)) % S);
+    const int directFirst = int((direct.round * int64_t(k)) % S);
     const float invK = 1.0f / float(k);
-    RB_CHECK(sums.size() == 3 * m_items.pixels());
+    std::vector<double>& directSums = direct.sums ? *direct.sums : sums;
+    RB_CHECK(sums.size() == 3 * m_items.pixels() && directSums.size() == sums.size());
+    const DirectLight* light = direct.light;
+    const GatherLines* lines = gather.lines;
+    RB_CHECK(!lines || (gather.sums && gather.sums->size() == sums.size()));
     tbb::parallel_for(tbb::blocked_range<int>(0, (H + kRowsPerTask - 1) / kRowsPerTask, 1),
                       [&](const tbb::blocked_range<int>& r) {
         for (int task = r.begin(); task != r.end(); ++task) {
             int y0 = task * kRowsPerTask, y1 = std::min(H, y0 + kRowsPerTask);
-            Rng rng(direct ? direct->seed() : 0, kEyeDirectStream + (uint64_t(round) << 20) + uint64_t(task));
+            Rng rng(light ? light->seed() : 0, kEyeDirectStream + (uint64_t(direct.round) << 20) + uint64_t(task));
             for (size_t p = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W); p < end; ++p) {
-                Rgb P;
+                if (light) {
+                    Rgb Pd;
+                    for (int j = 0; j < k; ++j) {
+                        // Sample index i of this pixel is visited for the v-th time.
+                        const int i = (directFirst + j) % S;
+                        const int64_t flat = direct.round * int64_t(k) + j;
+                        const uint64_t key = uint64_t(i) * m_items.pixels() + p;
+                        Pd += light->eyeDirect(m_items.at(i, p), eyeLightPoint(light->seed(), key, flat / S), rng);
+                    }
+                    Pd *= invK;
+                    directSums[3 * p] += double(Pd.r);
+                    directSums[3 * p + 1] += double(Pd.g);
+                    directSums[3 * p + 2] += double(Pd.b);
+                }
+                Rgb P, C;
                 for (int j = 0; j < k; ++j) {
                     const ItemSample& s = m_items.at((first + j) % S, p);
-                    if (direct) {
-                        // Sample index i of this pixel is visited for the v-th time.
-                        const int64_t flat = round * int64_t(k) + j;
-                        const uint64_t key = uint64_t((first + j) % S) * m_items.pixels() + p;
-                        P += direct->eyeDirect(s, eyeLightPoint(direct->seed(), key, flat / S), rng);
-                    }
-                    if (!perPatch) {
-                        P += phong(s, incoming, d, weight, twoWay);
-                    } else if (s.patch == kNoPatch) {
+                    if (s.patch == kNoPatch) {
                         P += m_scene.environment();
+                    } else if (!perPatch) {
+                        const Rgb Pp = phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);
+                        P += Pp;
+                        if (lines) {
+                            const Vec3 x = m_geometry.patches[s.patch].point(s.bary);
+                            PointIncoming at = gatherAtPoint(*lines, x, m_geometry.frames[s.patch].n);
+                            if (at.lines > 0) C += phong(s, at.minus, at.plus, d, weight, twoWay) - Pp;
+                        }
                     } else {
                         const Rgb* c = &m_cornerEye[3 * size_t(s.patch)];
                         P += c[0] * (1 - s.bary.x - s.bary.y) + c[1] * s.bary.x + c[2] * s.bary.y;
                     }
                 }
                 P *= invK;
+                if (lines) {
+                    C *= invK;
+                    std::vector<double>& cs = *gather.sums;
+                    cs[3 * p] += double(C.r);
+                    cs[3 * p + 1] += double(C.g);
+                    cs[3 * p + 2] += double(C.b);
+                }
                 sums[3 * p] += double(P.r);
                 sums[3 * p + 1] += double(P.g);
                 sums[3 * p + 2] += double(P.b);

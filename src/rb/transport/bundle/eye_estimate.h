@@ -8,6 +8,7 @@
 
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/direct_light.h"
+#include "rb/transport/bundle/eye_gather.h"
 #include "rb/transport/bundle/item_buffer.h"
 #include "rb/transport/bundle/patch_state.h"
 
@@ -15,24 +16,49 @@
 
 namespace rb {
 
+/// One pass of the eye's shadow-ray direct light. It has its own count, so that
+/// it can run in fewer iterations than the bundle estimate (the direct light
+/// converges faster than the indirect); its samples rotate through the item
+/// buffer by that count, RNG per (seed, round, row task).
+struct EyeDirectPass {
+    const DirectLight* light = nullptr;  ///< nullptr: no direct light in this call
+    int64_t round = 0;                   ///< direct passes made before this one
+    std::vector<double>* sums = nullptr;  ///< where it adds; nullptr = the estimate's own sums
+};
+
+/// One pass of the per-point gather (eye_gather.h), as a correction of the
+/// patch-average estimate: it adds P_line - P_patch of every sample to its own
+/// sums. The image is the patch estimate's average plus the corrections'
+/// average, unbiased for the line estimate whatever fraction of the
+/// iterations the pass runs in; the difference is much less noisy than P_line
+/// itself, because both halves see the same direction (docs/algorithms.md).
+struct EyeGatherPass {
+    const GatherLines* lines = nullptr;   ///< nullptr: no gather in this call
+    std::vector<double>* sums = nullptr;
+};
+
 class EyeEstimator {
 public:
     EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options, uint64_t seed);
 
     /// Adds this iteration's estimate of every pixel to sums (r, g, b per pixel,
     /// row-major). `round` counts the estimates added before (it picks which
-    /// item-buffer samples this one evaluates). With `direct`, each sample also
-    /// gets the shadow-ray direct light at its visible point (one shadow ray, two
-    /// rays on non-diffuse BSDFs), RNG per (seed, round, row task).
+    /// item-buffer samples this one evaluates). The Phong estimate reads
+    /// each patch's average incoming radiance; a gather pass also adds the
+    /// correction to the incoming radiance at each visible point (EyeGatherPass). With a direct pass, each sample of that pass also gets
+    /// the shadow-ray direct light at its visible point (one shadow ray, two on
+    /// non-diffuse BSDFs), added to the pass's own sums.
     void accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
-                    std::vector<double>& sums, const DirectLight* direct = nullptr);
+                    std::vector<double>& sums, const EyeDirectPass& direct = {}, const EyeGatherPass& gather = {});
 
     int width() const { return m_items.width; }
     int height() const { return m_items.height; }
     size_t bytes() const;
 
 private:
-    Rgb phong(const ItemSample& s, const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay) const;
+    /// Le + w Σ f I at the sample's point, from the incoming radiance I(ωi = -d)
+    /// and I(ωi = +d) there (both already weighted by |cos|).
+    Rgb phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const;
     void computePatchEye(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay);
     void buildCornerNeighbours();
 

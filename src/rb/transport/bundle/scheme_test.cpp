@@ -137,7 +137,7 @@ TEST(Schemes, EnergyDefectIsAsPredictedAndShrinksWithBurnIn) {
 // D-step must add D only at walk starts and semi-iteration both sides of it).
 TEST(Schemes, EverySchemeMatchesTheFurnace) {
     const double rho = 0.5, le = 0.5, L = le / (1 - rho);
-    const int K = 40, M = 80, chains = 8;
+    const int K = 40, M = 80, chains = 12;  // 12: the gather correction widens the chains (D-step one-way)
     auto scene = furnace(rho, le);
     for (Scheme s : {Scheme::Semi, Scheme::DStep})
         for (bool twoWay : {true, false})
@@ -150,7 +150,7 @@ TEST(Schemes, EverySchemeMatchesTheFurnace) {
                 const double e = expected(s, rho, le, K, M, 5);
                 ASSERT_NEAR(e, L, 1e-9);  // the defect is far below the noise here
                 std::string name = schemeName(s) + (twoWay ? " two-way" : " one-way") + (shadow ? " shadow" : "");
-                // k = 5 (t with 7 d.o.f.: two-sided p ≈ 1.6e-3); the power check: a
+                // k = 5 (t with 11 d.o.f.: two-sided p ≈ 4e-4); the power check: a
                 // wrong weight (w/2) gives Le/(1-ρ/2) = 0.667, far outside.
                 EXPECT_NEAR(m.mean, L, 5 * m.stdError) << name;
                 EXPECT_LT(5 * m.stdError, L - le / (1 - rho / 2)) << name;
@@ -172,7 +172,7 @@ TEST(Schemes, DStepWithWalkLengthOneIsNormalIteration) {
             a.step(i >= 3);
             b.step(i >= 3);
         }
-        EXPECT_EQ(a.imageSums(), b.imageSums()) << (shadow ? "shadow" : "bundle");
+        EXPECT_EQ(a.image().pixels(), b.image().pixels()) << (shadow ? "shadow" : "bundle");
         EXPECT_EQ(a.radiance().plus, b.radiance().plus);
     }
 }

@@ -20,6 +20,7 @@
 #include "rb/transport/bundle/visibility_map.h"
 
 #include <memory>
+#include <span>
 #include <string>
 
 namespace rb {
@@ -33,6 +34,24 @@ struct TransferJob {
     bool twoWay = true;              ///< false: only light going along +d (I.plus stays 0)
 };
 
+struct LineFragment;
+
+/// One hit of a global line, in the depth order the exact engine sorts them.
+struct LineHit {
+    float depth;
+    uint32_t patch;
+    LineFragment* fragment;  ///< the engine's own record of the hit
+};
+
+/// The global lines of the last transfer, kept until the next one, so that the
+/// eye can gather at its own points along the same lines (eye_gather.h).
+class LineIndex {
+public:
+    virtual ~LineIndex() = default;
+    /// Hits of the line through lattice point (x, y), 0 <= x, y < N, by depth.
+    virtual std::span<const LineHit> line(int x, int y) const = 0;
+};
+
 class VisibilityEngine {
 public:
     virtual ~VisibilityEngine() = default;
@@ -42,6 +61,9 @@ public:
     virtual std::string name() const = 0;
     /// Bytes of scratch memory held between iterations (fragment lists, buffers).
     virtual size_t scratchBytes() const = 0;
+    /// The lines of the last transfer, or nullptr where the engine keeps no
+    /// per-line order (the painter's id buffer forgets all but adjacent pairs).
+    virtual const LineIndex* lines() const { return nullptr; }
 };
 
 std::unique_ptr<VisibilityEngine> makeExactEngine();
