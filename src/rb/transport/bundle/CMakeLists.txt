@@ -19,6 +19,7 @@ rb_module(NAME bundle
   TESTS
     visibility_map_test.cpp
     engine_test.cpp
+    eye_gather_test.cpp
     furnace_test.cpp
     determinism_test.cpp
     direct_light_test.cpp

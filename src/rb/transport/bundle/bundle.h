@@ -74,7 +74,7 @@ struct BundleOptions {
     /// only, averaged on their own. They cost most of an iteration, and the
     /// direct light they find converges faster than the bundles' indirect
     /// light, so fewer of them lower the error per second (docs/experiments.md).
-    int eyeDirectEvery = 1;
+    int eyeDirectEvery = 8;
     /// With Direct::Shadow: diffuse patches send the average of all their
     /// shadow-ray estimates so far, not only this iteration's (DirectAverage).
     bool averageDirect = true;

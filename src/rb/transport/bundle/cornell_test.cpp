@@ -29,7 +29,7 @@
 namespace rb {
 namespace {
 
-constexpr int kChains = 4;              ///< independent seeds per method
+constexpr int kChains = 6;              ///< independent seeds per method (4 gave wall σ too uncertain for k = 4.5)
 constexpr int kBundleIterations = 2500; ///< per chain, after burn-in
 constexpr int kBurnIn = 20;
 constexpr int kPathSpp = 256;           ///< per chain
@@ -113,7 +113,7 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
         std::printf("  %-12s %5d px  bundle %.5f ± %.5f  path %.5f ± %.5f  (%+.2f%%, %.1f σ)\n",
                     scene->objects()[o].name.c_str(), pixels, wb.mean, wb.standardError, wp.mean, wp.standardError,
                     100 * (wb.mean / wp.mean - 1), (wb.mean - wp.mean) / se);
-        // k = 4.5 with se from 4 chains per method (≈ 6 d.o.f. Welch): p ≈ 0.004 per wall.
+        // k = 4.5 with se from 6 chains per method (≈ 10 d.o.f. Welch): p ≈ 0.001 per wall.
         EXPECT_LE(std::fabs(wb.mean - wp.mean), 4.5 * se) << sceneName << " " << scene->objects()[o].name;
         worstWall = std::max(worstWall, std::fabs(wb.mean / wp.mean - 1));
     }

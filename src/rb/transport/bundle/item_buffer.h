@@ -29,7 +29,8 @@ struct ItemBuffer {
     const ItemSample& at(int s, size_t pixel) const { return samples[size_t(s) * pixels() + pixel]; }
 
     /// samplesPerPixel jittered samples per pixel (stratified on a k×k grid when
-    /// samplesPerPixel = k²), from Rng(seed, stream per row): deterministic.
+    /// samplesPerPixel = k², the strata in a random order per pixel), from
+    /// Rng(seed, stream per row): deterministic.
     static ItemBuffer build(const Scene& scene, int samplesPerPixel, uint64_t seed);
 };
 

@@ -1,0 +1,115 @@
+// The per-point gather (eye_gather.h) against visibility worked out by hand:
+// three stacked squares, so that what a point on the bottom one sees along ±d
+// follows from plane intersections.
+
+#include "rb/geometry/patch.h"
+#include "rb/sampling/rng.h"
+#include "rb/sampling/warp.h"
+#include "rb/transport/bundle/eye_gather.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace rb {
+namespace {
+
+struct Square {
+    float x0, y0, size, z;
+    bool up;
+    bool contains(float x, float y, float margin) const {
+        return x > x0 + margin && x < x0 + size - margin && y > y0 + margin && y < y0 + size - margin;
+    }
+};
+
+const Square kSquares[] = {
+    {-1.0f, -1.0f, 2.0f, 0.0f, true},   // floor, seen from above
+    {-0.3f, -0.2f, 0.5f, 0.6f, false},  // occluder, its underside toward the floor
+    {-1.0f, -1.0f, 2.0f, 1.5f, false},  // ceiling, facing down
+};
+
+TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
+    std::vector<Patch> patches;
+    std::vector<int> squareOf;
+    for (int s = 0; s < 3; ++s) {
+        const Square& q = kSquares[s];
+        Vec3 a(q.x0, q.y0, q.z), b(q.x0 + q.size, q.y0, q.z), c(q.x0 + q.size, q.y0 + q.size, q.z),
+            d(q.x0, q.y0 + q.size, q.z);
+        patches.push_back(q.up ? makeFlatPatch(a, b, c, 0, 0) : makeFlatPatch(a, c, b, 0, 0));
+        patches.push_back(q.up ? makeFlatPatch(a, c, d, 0, 0) : makeFlatPatch(a, d, c, 0, 0));
+        squareOf.insert(squareOf.end(), {s, s});
+    }
+    PatchGeometry geometry = PatchGeometry::build(patches);
+    PatchRadiance radiance;
+    radiance.resize(patches.size());
+    for (size_t i = 0; i < patches.size(); ++i) {
+        // One value per square and side, distinct, so that a wrong neighbour shows.
+        const float s = float(squareOf[i]);
+        radiance.plus[i] = Rgb(1 + s, 2 + s, 3 + s);
+        radiance.minus[i] = Rgb(10 + s, 20 + s, 30 + s);
+    }
+    const Rgb env(0.25f, 0.5f, 0.75f);
+    auto engine = makeExactEngine();
+    Rng rng(3, 1);
+    int checked = 0, occluded = 0;
+    for (int iteration = 0; iteration < 80; ++iteration) {
+        Vec3 d = uniformSphere(rng.next2D());
+        if (std::fabs(d.z) < 0.5f) continue;  // keep the crossings short
+        MapFrame map = makeMapFrame(d, geometry.center, geometry.radius, 512, kTwoPi * rng.next1D(), rng.next2D());
+        PatchIncoming incoming;
+        PhaseTimes times;
+        engine->transfer({geometry, map, radiance, env, true}, incoming, times);
+        GatherLines g{*engine->lines(), map, geometry, radiance, env, 0.5f};
+        // The nearest line passes within δ/√2 of x: stay a few δ (and the
+        // tilt's shift) away from every edge that could change the answer.
+        const float margin = float(map.delta) * 4 / std::fabs(d.z) + 0.01f;
+        for (int k = 0; k < 50; ++k) {
+            const Vec3 x(-0.9f + 1.8f * rng.next1D(), -0.9f + 1.8f * rng.next1D(), 0.0f);
+            // Along -d (smaller depth) and +d from x: the first square crossed.
+            auto seen = [&](float sign, bool& hit) {
+                int best = -1;
+                float bestT = 1e30f;
+                for (int s = 1; s < 3; ++s) {
+                    const float t = (kSquares[s].z - x.z) / (sign * d.z);
+                    if (t <= 0) continue;
+                    const float px = x.x + sign * t * d.x, py = x.y + sign * t * d.y;
+                    const float m = margin * (1 + t);
+                    if (kSquares[s].contains(px, py, m) && t < bestT) best = s, bestT = t;
+                    else if (kSquares[s].contains(px, py, -m) && !kSquares[s].contains(px, py, m)) best = -2;  // near an edge
+                    if (best == -2) break;
+                }
+                hit = best >= 0;
+                return best;
+            };
+            bool hitMinus, hitPlus;
+            const int before = seen(-1, hitMinus), after = seen(+1, hitPlus);
+            if (before == -2 || after == -2) continue;
+            const PointIncoming at = gatherAtPoint(g, x, geometry.frames[0].n);
+            ASSERT_EQ(at.lines, 1);
+            const float w = std::fabs(d.z);
+            // Light going along +d reaches x from its predecessor, which sends L(+d).
+            const Rgb wantMinus = w * (hitMinus ? Rgb(1.0f + float(before), 2.0f + float(before), 3.0f + float(before)) : env);
+            const Rgb wantPlus = w * (hitPlus ? Rgb(10.0f + float(after), 20.0f + float(after), 30.0f + float(after)) : env);
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_NEAR(at.minus[c], wantMinus[c], 1e-4f * wantMinus[c]) << "d=" << d.x << "," << d.y << "," << d.z;
+                EXPECT_NEAR(at.plus[c], wantPlus[c], 1e-4f * wantPlus[c]) << "d=" << d.x << "," << d.y << "," << d.z;
+            }
+            ++checked;
+            occluded += (d.z > 0 ? hitPlus && after == 1 : hitMinus && before == 1);
+        }
+    }
+    // Power: enough points, and some of them in the occluder's shadow, which a
+    // patch average over the floor could not tell from the lit ones.
+    EXPECT_GT(checked, 1000);
+    EXPECT_GT(occluded, 20);
+}
+
+TEST(EyeGather, RadiusShrinksAsPhotonMappingsDoes) {
+    EXPECT_FLOAT_EQ(gatherRadius(2.0f, 0), 2.0f);
+    // r ∝ n^(-1/6) asymptotically: 64× the estimates halves it.
+    EXPECT_NEAR(gatherRadius(2.0f, 64 * 4096 - 64) / gatherRadius(2.0f, 4096 - 64), 0.5f, 1e-4f);
+}
+
+}  // namespace
+}  // namespace rb
