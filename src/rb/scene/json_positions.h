@@ -1,7 +1,7 @@
 #pragma once
 // Where each value of a JSON text starts, by JSON pointer, so errors about a
 // value (found after nlohmann::json has parsed the text) can name its line and
-// column [STYLE §6]. The scanner runs only on text nlohmann already accepted,
+// column (docs/scene-format.md). The scanner runs only on text nlohmann already accepted,
 // and understands the same // and /* */ comments.
 
 #include "rb/scene/text_file.h"

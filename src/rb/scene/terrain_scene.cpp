@@ -48,7 +48,7 @@ SceneDesc terrainSceneDesc(const TerrainSceneParams& p) {
     // its glitter toward the camera. It subtends 0.026 sr, not the real sun's
     // 7e-5: with the paper's pure bundle transfer (no shadow rays), a line
     // bundle lights a patch from the sun only when its direction falls inside
-    // that solid angle [DESIGN §3], so a real-sized sun would be mostly noise.
+    // that solid angle [SK98 §5; docs/algorithms.md], so a real-sized sun would be mostly noise.
     const Vec3 ax(1, 0, 0);
     switch (p.light) {
     case TerrainLight::Sun: {

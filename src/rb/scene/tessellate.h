@@ -1,5 +1,5 @@
 #pragma once
-// Tessellation into planar triangular patches (DESIGN §3, finite elements):
+// Tessellation into planar triangular patches (SK98 §5: finite elements; docs/algorithms.md):
 // fan-triangulate every face, drop degenerate triangles, then optionally
 // subdivide each triangle uniformly into k² sub-triangles.
 
