@@ -70,8 +70,8 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--method", settings.method, "bundle (default), path, light or lighttrace");
     app.add_option("--seed", settings.seed, "Random seed; the same seed and thread count give the same image");
     app.add_option("--sequence", options.sequence,
-                   "bundle, light: source of randomization points (bundle default strata, light default pcg; rand, drand48, halton, hammersley, pin, "
-                   "sobol-owen, halton-cp); light then runs one chain");
+                   "bundle, light: source of randomization points (default strata for bundle, pcg for light; "
+                   "rand, drand48, halton, hammersley, pin, sobol-owen, halton-cp); light then runs one chain");
     app.add_option("--threads", settings.threads, "Worker threads (0 = all cores)");
     app.add_option("--burn-in", settings.burnIn, "Discard the first K iterations (stochastic iteration)");
     app.add_flag("-q,--quiet", settings.quiet, "No progress or log lines on stderr");

@@ -32,7 +32,8 @@ struct SceneFlags {
 struct MethodFlags {
     RenderSettings settings;
     MethodOptions options;
-    std::string engine = "exact", transfer = "two-way", eye = "phong", gather = "line", direct = "shadow", scheme = "normal";
+    std::string engine = "exact", transfer = "two-way", eye = "phong", gather = "line", direct = "shadow",
+                scheme = "normal";
     bool noNee = false;
     void add(CLI::App& app);
     /// Validates the flags (InputError on bad values) and fills options.

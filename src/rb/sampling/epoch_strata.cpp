@@ -2,8 +2,6 @@
 
 #include "rb/core/check.h"
 
-#include <numeric>
-
 namespace rb {
 
 EpochStrataSequence::EpochStrataSequence(uint64_t seed, int strataPerSide, int streams)
@@ -21,9 +19,8 @@ void EpochStrataSequence::next(std::span<float> out) {
     Stream& s = m_streams[m_turn];
     m_turn = (m_turn + 1) % m_streams.size();
     if (s.next == s.order.size()) {
-        // A fresh epoch: every stratum once, in a random order (Fisher–Yates).
-        std::iota(s.order.begin(), s.order.end(), 0u);
-        for (size_t i = s.order.size() - 1; i > 0; --i) std::swap(s.order[i], s.order[m_rng.nextBelow(uint32_t(i + 1))]);
+        // A fresh epoch: every stratum once, in a random order.
+        randomPermutation(s.order, m_rng);
         s.next = 0;
     }
     const uint32_t stratum = s.order[s.next++];

@@ -7,6 +7,8 @@
 #include <pcg_random.hpp>
 
 #include <cstdint>
+#include <span>
+#include <utility>
 
 namespace rb {
 
@@ -30,5 +32,11 @@ public:
 private:
     pcg32 m_pcg;
 };
+
+/// 0, 1, ..., n-1 in a uniformly random order (Fisher–Yates).
+inline void randomPermutation(std::span<uint32_t> out, Rng& rng) {
+    for (size_t i = 0; i < out.size(); ++i) out[i] = uint32_t(i);
+    for (size_t i = out.size(); i > 1; --i) std::swap(out[i - 1], out[rng.nextBelow(uint32_t(i))]);
+}
 
 }  // namespace rb

@@ -22,7 +22,8 @@ const std::vector<std::pair<std::string, Maker>>& registry() {
         {"pin", [](uint64_t s) { return std::make_unique<PiFracSequence>(s); }},
         {"sobol-owen", [](uint64_t s) { return std::make_unique<SobolOwenSequence>(s); }},
         {"halton-cp", [](uint64_t s) { return std::make_unique<HaltonCpSequence>(s); }},
-        {"strata", [](uint64_t s) { return std::make_unique<EpochStrataSequence>(s, kEpochStrataPerSide, kEpochStrataStreams); }},
+        {"strata",
+         [](uint64_t s) { return std::make_unique<EpochStrataSequence>(s, kEpochStrataPerSide, kEpochStrataStreams); }},
     };
     return table;
 }

@@ -35,7 +35,8 @@ struct BundleOptions {
     /// constant over the patch.
     enum class Gather { Line, Patch } gather = Gather::Line;
     /// The gather radius of the first estimate, in map pixels; it shrinks with
-    /// the estimates (gatherRadius()). Below ~0.7 only the nearest line is read.
+    /// the estimates (gatherRadius()). At 0.5 or less only the nearest line is
+    /// read; above, the lines within it (the nearest where none is that close).
     float gatherRadius = 0.5f;
     /// The gather runs in every k-th estimate only, as a correction averaged on
     /// its own (EyeGatherPass): it costs about as much as the transfer.

@@ -86,8 +86,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     m_d = uniformSphere(m_directions->next2D());
     PatchIncoming none;
     none.resize(n);
-    DirectAverage* average = m_options.averageDirect ? &m_directAverage : nullptr;
-    if (m_direct) m_direct->patchDirect(m_d, 0, m_D, average);
+    if (m_direct) m_direct->patchDirect(m_d, 0, m_D, directAverage());
     reflect(m_geometry, none, m_d, m_d, m_weight, m_options.twoWay, m_L, m_direct ? &m_D : nullptr);
 }
 
@@ -142,7 +141,7 @@ void BundleIteration::step(bool estimateImage) {
     const bool withSource = (m_iterations + 1) % D == 0;
     if (m_direct && withSource) {
         auto t2 = Clock::now();
-        m_direct->patchDirect(next, m_iterations + 1, m_D, m_options.averageDirect ? &m_directAverage : nullptr);
+        m_direct->patchDirect(next, m_iterations + 1, m_D, directAverage());
         m_times.direct += std::chrono::duration<double>(Clock::now() - t2).count();
     }
     auto t1 = Clock::now();

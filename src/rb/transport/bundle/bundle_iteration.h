@@ -77,6 +77,7 @@ public:
 
 private:
     MapFrame nextMapFrame();
+    DirectAverage* directAverage() { return m_options.averageDirect ? &m_directAverage : nullptr; }
 
     const Scene& m_scene;
     BundleOptions m_options;

@@ -15,7 +15,8 @@ std::string BundleOptions::describe() const {
        << " map=" << (mapResolution > 0 ? std::to_string(mapResolution) : std::string("auto"))
        << " eye=" << (eye == EyeEstimate::Phong ? "phong" : "per-patch")
        << " gather=" << (gather == Gather::Line ? "line" : "patch");
-    if (gather == Gather::Line) os << " gather-radius=" << gatherRadius << " gather-every=" << gatherEvery << " gather-shrink=" << gatherShrink;
+    if (gather == Gather::Line)
+        os << " gather-radius=" << gatherRadius << " gather-every=" << gatherEvery << " gather-shrink=" << gatherShrink;
     os << " eye-samples=" << eyeSamplesPerPixel
        << " eye-samples-per-iteration="
        << (eyeSamplesPerIteration > 0 ? std::to_string(eyeSamplesPerIteration) : std::string("all"))

@@ -48,7 +48,8 @@ void checkEyeDirect(const std::string& sceneName) {
         ASSERT_TRUE(direct.active()) << "the Cornell light is small: shadow rays must serve it";
         EyeEstimator eye(*scene, geometry, options, uint64_t(10 + b));
         std::vector<double> sums(3 * pixels, 0.0);
-        for (int r = 0; r < kRounds; ++r) eye.accumulate(none, {0, 0, 1}, kTwoPi, true, r, sums, EyeDirectPass{&direct, r});
+        for (int r = 0; r < kRounds; ++r)
+            eye.accumulate(none, {0, 0, 1}, kTwoPi, true, r, sums, EyeDirectPass{&direct, r});
         Film f(kRes, kRes);
         for (size_t p = 0; p < pixels; ++p)
             for (int c = 0; c < 3; ++c) f[p][c] = float(sums[3 * p + c] / kRounds);

@@ -43,11 +43,12 @@ public:
 
     /// Adds this iteration's estimate of every pixel to sums (r, g, b per pixel,
     /// row-major). `round` counts the estimates added before (it picks which
-    /// item-buffer samples this one evaluates). The Phong estimate reads
-    /// each patch's average incoming radiance; a gather pass also adds the
-    /// correction to the incoming radiance at each visible point (EyeGatherPass). With a direct pass, each sample of that pass also gets
-    /// the shadow-ray direct light at its visible point (one shadow ray, two on
-    /// non-diffuse BSDFs), added to the pass's own sums.
+    /// item-buffer samples this one evaluates). The Phong estimate reads each
+    /// patch's average incoming radiance; a gather pass also adds, to its own
+    /// sums, the correction for the incoming radiance at each visible point
+    /// (EyeGatherPass). A direct pass adds, to its own sums, the shadow-ray
+    /// direct light at each visible point (one shadow ray, two on non-diffuse
+    /// BSDFs).
     void accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
                     std::vector<double>& sums, const EyeDirectPass& direct = {}, const EyeGatherPass& gather = {});
 

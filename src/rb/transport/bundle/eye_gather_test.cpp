@@ -41,13 +41,14 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
         squareOf.insert(squareOf.end(), {s, s});
     }
     PatchGeometry geometry = PatchGeometry::build(patches);
+    // One value per square and side, distinct, so that a wrong neighbour shows.
+    auto sendsPlus = [](int s) { return Rgb(1.0f + float(s), 2.0f + float(s), 3.0f + float(s)); };
+    auto sendsMinus = [](int s) { return Rgb(10.0f + float(s), 20.0f + float(s), 30.0f + float(s)); };
     PatchRadiance radiance;
     radiance.resize(patches.size());
     for (size_t i = 0; i < patches.size(); ++i) {
-        // One value per square and side, distinct, so that a wrong neighbour shows.
-        const float s = float(squareOf[i]);
-        radiance.plus[i] = Rgb(1 + s, 2 + s, 3 + s);
-        radiance.minus[i] = Rgb(10 + s, 20 + s, 30 + s);
+        radiance.plus[i] = sendsPlus(squareOf[i]);
+        radiance.minus[i] = sendsMinus(squareOf[i]);
     }
     const Rgb env(0.25f, 0.5f, 0.75f);
     auto engine = makeExactEngine();
@@ -76,7 +77,8 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
                     const float px = x.x + sign * t * d.x, py = x.y + sign * t * d.y;
                     const float m = margin * (1 + t);
                     if (kSquares[s].contains(px, py, m) && t < bestT) best = s, bestT = t;
-                    else if (kSquares[s].contains(px, py, -m) && !kSquares[s].contains(px, py, m)) best = -2;  // near an edge
+                    else if (kSquares[s].contains(px, py, -m) && !kSquares[s].contains(px, py, m))
+                        best = -2;  // too near an edge to tell
                     if (best == -2) break;
                 }
                 hit = best >= 0;
@@ -89,8 +91,8 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
             ASSERT_EQ(at.lines, 1);
             const float w = std::fabs(d.z);
             // Light going along +d reaches x from its predecessor, which sends L(+d).
-            const Rgb wantMinus = w * (hitMinus ? Rgb(1.0f + float(before), 2.0f + float(before), 3.0f + float(before)) : env);
-            const Rgb wantPlus = w * (hitPlus ? Rgb(10.0f + float(after), 20.0f + float(after), 30.0f + float(after)) : env);
+            const Rgb wantMinus = w * (hitMinus ? sendsPlus(before) : env);
+            const Rgb wantPlus = w * (hitPlus ? sendsMinus(after) : env);
             for (int c = 0; c < 3; ++c) {
                 EXPECT_NEAR(at.minus[c], wantMinus[c], 1e-4f * wantMinus[c]) << "d=" << d.x << "," << d.y << "," << d.z;
                 EXPECT_NEAR(at.plus[c], wantPlus[c], 1e-4f * wantPlus[c]) << "d=" << d.x << "," << d.y << "," << d.z;

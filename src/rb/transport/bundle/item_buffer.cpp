@@ -7,7 +7,6 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
-#include <numeric>
 #include <vector>
 
 namespace rb {
@@ -29,7 +28,7 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
     tbb::parallel_for(tbb::blocked_range<int>(0, buf.height, 1), [&](const tbb::blocked_range<int>& r) {
         for (int y = r.begin(); y != r.end(); ++y) {
             Rng rng(seed, kItemBufferStream + uint64_t(y));
-            std::vector<int> stratum(static_cast<size_t>(samplesPerPixel));
+            std::vector<uint32_t> stratum(static_cast<size_t>(samplesPerPixel));
             for (int x = 0; x < buf.width; ++x) {
                 size_t pixel = size_t(y) * size_t(buf.width) + size_t(x);
                 // Layer s holds a random stratum of each pixel, not the same one
@@ -37,12 +36,10 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
                 // partial cycle the layers visited once more must not be the
                 // same sub-pixel rows in every pixel, which on an edge between a
                 // lit and a dark face biases the pixel toward one of them.
-                std::iota(stratum.begin(), stratum.end(), 0);
-                for (int i = samplesPerPixel - 1; i > 0; --i)
-                    std::swap(stratum[size_t(i)], stratum[rng.nextBelow(uint32_t(i + 1))]);
+                randomPermutation(stratum, rng);
                 for (int s = 0; s < samplesPerPixel; ++s) {
                     Vec2 u = rng.next2D();
-                    const int c = stratum[size_t(s)];
+                    const int c = int(stratum[size_t(s)]);
                     if (stratified)
                         u = {(float(c % strata) + u.x) / float(strata), (float(c / strata) + u.y) / float(strata)};
                     Ray ray = camera.generateRay({float(x) + u.x, float(y) + u.y});
