@@ -38,6 +38,8 @@ void SceneFlags::add(CLI::App& app) {
     app.add_option("--resolution", resolution, "Image size WxH, overriding the camera's");
     app.add_option("--patches", patches, "Subdivide uniformly to about N patches");
     app.add_option("--max-edge", maxEdge, "Subdivide until no patch edge is longer than this (scene units)");
+    app.add_option("--split-contacts", splitContacts,
+                   "bundle: cut patches where they run under another object (on, default) or keep them whole (off)");
 }
 
 void requireFinite(const std::string& flag, double value, double lo) {
@@ -54,6 +56,7 @@ LoadOptions SceneFlags::loadOptions() const {
     requireFinite("--max-edge", maxEdge, 0);
     o.targetPatches = patches;
     o.maxPatchEdge = float(maxEdge);
+    o.splitContacts = splitContacts;
     if (!resolution.empty()) {
         int w = 0, h = 0;
         char extra = 0;
@@ -97,6 +100,9 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--average-direct", options.bundle.averageDirect,
                    "bundle: --direct shadow: diffuse patches send the average of their shadow-ray estimates (on, "
                    "default) or only this iteration's (off)");
+    app.add_option("--gather-senders", options.bundle.gatherSenders,
+                   "bundle: --gather line, --direct shadow: the senders' direct light by a shadow ray at the point "
+                   "each line hits them (on) or their patch average (off, default)");
     app.add_option("--scheme", scheme, "bundle: iteration scheme, normal (default), semi (diffuse scenes only) "
                                        "or dstep; light: normal or dstep");
     app.add_option("--walk-length", options.bundle.walkLength, "bundle, light: D of --scheme dstep (default 8)");

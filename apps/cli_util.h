@@ -22,6 +22,7 @@ struct SceneFlags {
     std::string resolution;   ///< "WxH", empty = the camera's
     int patches = 0;
     double maxEdge = 0;
+    bool splitContacts = true;
     void add(CLI::App& app);
     /// Validates the flags (InputError on bad values) and turns them into LoadOptions.
     LoadOptions loadOptions() const;

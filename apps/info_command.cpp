@@ -12,7 +12,10 @@ InfoCommand::InfoCommand(CLI::App& parent) {
 }
 
 int InfoCommand::run() {
-    auto scene = loadScene(sceneFlags.scene, sceneFlags.loadOptions());
+    // As modelled, like --patches: the render's log line names what a method refines to.
+    LoadOptions options = sceneFlags.loadOptions();
+    options.splitContacts = false;
+    auto scene = loadScene(sceneFlags.scene, options);
     std::fputs(describeScene(*scene).c_str(), stdout);
     return 0;
 }

@@ -63,6 +63,7 @@ int RenderCommand::run() {
 
     LoadOptions loadOptions = sceneFlags.loadOptions();
     if (settings.method == "bundle") loadOptions.minimumPatches = kBundleMinimumPatches;
+    else loadOptions.splitContacts = false;  // only a patch average mixes the buried part in
     auto scene = loadScene(sceneFlags.scene, loadOptions);
     auto integrator = createIntegrator(*scene, settings, methodFlags.options);
     if (!settings.quiet) {

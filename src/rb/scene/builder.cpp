@@ -3,6 +3,7 @@
 #include "rb/bsdf/materials.h"
 #include "rb/core/check.h"
 #include "rb/core/math.h"
+#include "rb/scene/contact_split.h"
 #include "rb/scene/tessellate.h"
 
 #include <algorithm>
@@ -60,6 +61,7 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
         throw InputError(where, "subdivision would make " + std::to_string(count) + " patches (limit " +
                                     std::to_string(kMaxPatches) + "); use a larger maximum patch edge");
     std::vector<Patch> patches = subdivide(tris, maxEdge);
+    if (options.splitContacts) patches = splitAtContacts(patches);
     if (patches.empty()) throw InputError(where, "scene is empty: no patches");
 
     std::vector<Material> materials;
