@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Configures and builds one configuration into build/<config>:
 #   release (default): optimized, warnings are errors
-#   asan:              AddressSanitizer + UndefinedBehaviorSanitizer, -O1 -g
+#   asan:              AddressSanitizer + UndefinedBehaviorSanitizer, -O1 -g1 (line
+#                      tables: reports keep file:line, the build is faster than -g)
 # Extra arguments are passed to `cmake --build` (for example --target raybundle).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +11,7 @@ shift || true
 case "$config" in
   release) flags=(-DCMAKE_BUILD_TYPE=Release -DRB_WERROR=ON) ;;
   asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB_WERROR=ON -DRB_SANITIZE=ON -DRB_BUILD_BENCH=OFF
-                  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g") ;;
+                  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1") ;;
   *) echo "build.sh: unknown configuration '$config' (release, asan)" >&2; exit 2 ;;
 esac
 cmake -S . -B "build/$config" "${flags[@]}" > /dev/null
