@@ -52,7 +52,8 @@ public:
         for (int k = 0; k < 3; ++k) q[k] = t.p[k] + (c - t.p[k]) * kInset;
         for (float side : {1.0f, -1.0f}) {
             const Vec3 n = t.ng * side;
-            const bool b[3] = {buried(q[0], t.ng, n, t.object), buried(q[1], t.ng, n, t.object), buried(q[2], t.ng, n, t.object)};
+            bool b[3];
+            for (int k = 0; k < 3; ++k) b[k] = buried(q[k], t.ng, n, t.object);
             const bool bc = buried(c, t.ng, n, t.object);
             if (b[0] == bc && b[1] == bc && b[2] == bc) continue;
             if (depth >= m_maxDepth) break;

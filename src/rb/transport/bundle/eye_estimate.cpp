@@ -194,7 +194,8 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                     const ItemSample& s = m_items.at((gatherFirst + j) % S, p);
                     if (s.patch == kNoPatch) continue;
                     const Vec3 x = m_geometry.patches[s.patch].point(s.bary);
-                    const unsigned sides = gatherSides(m_geometry.materials[m_geometry.material[s.patch]], s, d, twoWay);
+                    const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
+                    const unsigned sides = gatherSides(m, s, d, twoWay);
                     const PointIncoming at = gatherAtPoint(*lines, x, m_geometry.frames[s.patch].n, sides, gatherRng);
                     if (at.lines > 0)
                         C += phong(s, at.minus, at.plus, d, weight, twoWay) -
