@@ -38,6 +38,9 @@ void SceneFlags::add(CLI::App& app) {
     app.add_option("--resolution", resolution, "Image size WxH, overriding the camera's");
     app.add_option("--patches", patches, "Subdivide uniformly to about N patches");
     app.add_option("--max-edge", maxEdge, "Subdivide until no patch edge is longer than this (scene units)");
+    app.add_option("--max-edge-fraction", maxEdgeFraction,
+                   "Cap patch edges at this fraction of the scene's bounding diameter unless --max-edge is given "
+                   "(bundle default 1/16; 0 = off)");
     app.add_option("--split-contacts", splitContacts,
                    "bundle: cut patches where they run under another object (on, default) or keep them whole (off)");
 }
@@ -56,6 +59,10 @@ LoadOptions SceneFlags::loadOptions() const {
     requireFinite("--max-edge", maxEdge, 0);
     o.targetPatches = patches;
     o.maxPatchEdge = float(maxEdge);
+    if (maxEdgeFraction >= 0 || std::isnan(maxEdgeFraction)) {
+        if (!(maxEdgeFraction <= 1)) throw InputError("--max-edge-fraction: must be in [0, 1]");
+        o.maxEdgeFraction = float(maxEdgeFraction);
+    }
     o.splitContacts = splitContacts;
     if (!resolution.empty()) {
         int w = 0, h = 0;
@@ -89,7 +96,8 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--gather-radius", options.bundle.gatherRadius,
                    "bundle: --gather line: radius in map pixels of the first estimate; it shrinks as n^(-1/6)");
     app.add_option("--gather-every", options.bundle.gatherEvery,
-                   "bundle: --gather line: gather at the visible points in every K-th iteration only");
+                   "bundle: --gather line: gather at the visible points in every K-th iteration only (0, default: "
+                   "K from the image and map sizes, 8 for the Cornell box at 256²)");
     app.add_option("--gather-shrink", options.bundle.gatherShrink,
                    "bundle: --gather line: the gather's correction enters with weight N/(N+n0) after N iterations");
     app.add_option("--eye-samples", options.bundle.eyeSamplesPerPixel, "bundle: item-buffer samples per pixel");
@@ -138,8 +146,8 @@ void MethodFlags::resolve() {
     else throw InputError("--gather: unknown mode \"" + gather + "\" (available: line, patch)");
     requireFinite("--gather-radius", options.bundle.gatherRadius, 0);
     requireFinite("--gather-shrink", options.bundle.gatherShrink, 0);
-    if (options.bundle.gatherEvery < 1 || options.bundle.gatherEvery > 1000000)
-        throw InputError("--gather-every: must be in [1, 1000000]");
+    if (options.bundle.gatherEvery < 0 || options.bundle.gatherEvery > 1000000)
+        throw InputError("--gather-every: must be in [0, 1000000]");
     if (options.bundle.gatherRadius > 16) throw InputError("--gather-radius: must be in [0, 16]");
     if (direct == "shadow") options.bundle.direct = BundleOptions::Direct::Shadow;
     else if (direct == "bundle") options.bundle.direct = BundleOptions::Direct::Bundle;

@@ -15,6 +15,11 @@ namespace rb::cli {
 /// finite-element method needs patches smaller than the features of the light,
 /// and 10k patches is where the Cornell box stops looking faceted.
 inline constexpr int kBundleMinimumPatches = 10000;
+/// ... and no patch edge longer than this fraction of the scene's bounding
+/// diameter: a sender's radiance is one value per patch, and the room's walls,
+/// modelled as one patch each, left 5.5% of finite-element bias at 64×48
+/// (docs/experiments.md). The Cornell box at 10k patches is far below it.
+inline constexpr double kBundleMaxEdgeFraction = 1.0 / 16.0;
 
 /// Scene-loading flags every subcommand that takes a SCENE accepts.
 struct SceneFlags {
@@ -22,6 +27,7 @@ struct SceneFlags {
     std::string resolution;   ///< "WxH", empty = the camera's
     int patches = 0;
     double maxEdge = 0;
+    double maxEdgeFraction = -1;  ///< < 0: the method's default
     bool splitContacts = true;
     void add(CLI::App& app);
     /// Validates the flags (InputError on bad values) and turns them into LoadOptions.

@@ -93,8 +93,12 @@ int ConvergeCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
     LoadOptions loadOptions = sceneFlags.loadOptions();
-    if (!light) loadOptions.minimumPatches = kBundleMinimumPatches;
-    else loadOptions.splitContacts = false;  // only a patch average mixes the buried part in
+    if (!light) {
+        loadOptions.minimumPatches = kBundleMinimumPatches;
+        if (sceneFlags.maxEdgeFraction < 0) loadOptions.maxEdgeFraction = float(kBundleMaxEdgeFraction);
+    } else {
+        loadOptions.splitContacts = false;  // only a patch average mixes the buried part in
+    }
     auto scene = loadScene(sceneFlags.scene, loadOptions);
     for (const auto& [label, s] : series)
         if (s.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(*scene);  // before the reference run

@@ -62,8 +62,12 @@ int RenderCommand::run() {
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
     LoadOptions loadOptions = sceneFlags.loadOptions();
-    if (settings.method == "bundle") loadOptions.minimumPatches = kBundleMinimumPatches;
-    else loadOptions.splitContacts = false;  // only a patch average mixes the buried part in
+    if (settings.method == "bundle") {
+        loadOptions.minimumPatches = kBundleMinimumPatches;
+        if (sceneFlags.maxEdgeFraction < 0) loadOptions.maxEdgeFraction = float(kBundleMaxEdgeFraction);
+    } else {
+        loadOptions.splitContacts = false;  // only a patch average mixes the buried part in
+    }
     auto scene = loadScene(sceneFlags.scene, loadOptions);
     auto integrator = createIntegrator(*scene, settings, methodFlags.options);
     if (!settings.quiet) {

@@ -55,6 +55,13 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
         const float e = maxEdgeForTarget(tris, size_t(target));
         if (e > 0) maxEdge = maxEdge > 0 ? std::min(maxEdge, e) : e;
     }
+    if (options.maxEdgeFraction > 0 && !(options.maxPatchEdge > 0)) {
+        Bounds3 b;
+        for (const InputTriangle& t : tris)
+            for (const Vec3& p : t.p) b.extend(p);
+        const float cap = options.maxEdgeFraction * 2 * b.boundingRadius();
+        if (cap > 0) maxEdge = maxEdge > 0 ? std::min(maxEdge, cap) : cap;
+    }
     // Guard against a typo such as --max-edge 0.0001 exhausting memory.
     const size_t count = countPatches(tris, maxEdge);
     if (count > kMaxPatches)

@@ -75,6 +75,8 @@ SceneDesc loadPlainMesh(const std::string& path, const std::string& ext) {
 
 std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options) {
     if (options.targetPatches < 0) throw InputError("target patches: " + std::to_string(options.targetPatches) + " is negative");
+    if (options.maxEdgeFraction < 0 || !(options.maxEdgeFraction <= 1))
+        throw InputError("max edge fraction: " + std::to_string(options.maxEdgeFraction) + " is not in [0, 1]");
     if (options.maxPatchEdge < 0 || !std::isfinite(options.maxPatchEdge))
         throw InputError("max patch edge: " + std::to_string(options.maxPatchEdge) + " is not a non-negative number");
     if (options.width < 0 || options.height < 0) throw InputError("resolution: negative width or height");

@@ -21,6 +21,10 @@ struct LoadOptions {
     /// many triangles to about this many patches (0: off). The ray-bundle method sets it: its radiance is constant
     /// per patch, so the 32 triangles of the Cornell box as modelled are too few.
     int minimumPatches = 0;
+    /// Unless maxPatchEdge is given: no patch edge longer than this fraction of
+    /// the scene's bounding diameter (0: off). Like minimumPatches, a setting
+    /// of the ray-bundle method.
+    float maxEdgeFraction = 0;
     /// Cut the patches that run under another object along its outline
     /// (contact_split.h), so that no patch mixes a buried part with a lit one.
     /// Off by default, like minimumPatches: the ray-bundle method turns it on,

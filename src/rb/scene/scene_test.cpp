@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -100,6 +101,26 @@ TEST(Tessellation, MaxPatchEdgeBoundHoldsAndAreaIsPreserved) {
     for (int c = 0; c < 3; ++c)
         EXPECT_NEAR(double(fine->emittedPower()[c]), double(coarse->emittedPower()[c]),
                     1e-5 * double(coarse->emittedPower()[c]));
+}
+
+TEST(Tessellation, MaxEdgeFractionCapsEdgesUnlessAnEdgeIsGiven) {
+    double longest = 0;
+    LoadOptions o;
+    o.maxEdgeFraction = 0.05f;
+    auto capped = loadScene("cornell", o);
+    const double cap = 0.05 * 2 * double(capped->bounds().boundingRadius());
+    for (const Patch& p : capped->patches())
+        for (int k = 0; k < 3; ++k) longest = std::max(longest, double(length(p.p[(k + 1) % 3] - p.p[k])));
+    EXPECT_LE(longest, cap * (1 + 1e-5));
+    EXPECT_GT(longest, 0.5 * cap);  // subdivided by about ceil(edge / cap), not far below
+    // An explicit edge wins over the fraction.
+    o.maxPatchEdge = 100;
+    auto explicitEdge = loadScene("cornell", o);
+    longest = 0;
+    for (const Patch& p : explicitEdge->patches())
+        for (int k = 0; k < 3; ++k) longest = std::max(longest, double(length(p.p[(k + 1) % 3] - p.p[k])));
+    EXPECT_GT(longest, cap);
+    EXPECT_LE(longest, 100 * (1 + 1e-5));
 }
 
 TEST(Emitters, PdfIntegratesToOneAndSamplesLieOnEmitters) {

@@ -39,8 +39,9 @@ struct BundleOptions {
     /// read; above, the lines within it (the nearest where none is that close).
     float gatherRadius = 0.5f;
     /// The gather runs in every k-th estimate only, as a correction averaged on
-    /// its own (EyeGatherPass): it costs about as much as the transfer.
-    int gatherEvery = 8;
+    /// its own (EyeGatherPass). 0 = defaultGatherEvery(): by its cost, which
+    /// grows with the pixels, against the iteration's, which grows with the map.
+    int gatherEvery = 0;
     /// The image adds the correction's average with weight N/(N + n0) after N
     /// estimates: early on, the correction's noise would cost more than the
     /// patch bias it removes; the weight tends to 1, so the image converges to
@@ -107,6 +108,13 @@ std::string schemeName(BundleOptions::Scheme scheme);
 /// square is about 2–4× the projected area of a closed room, and a patch is seen
 /// from both sides, so a typical patch is hit by a few lines per iteration.
 int defaultMapResolution(size_t patches);
+
+/// k for gatherEvery = 0: ceil(20 P / N²) in [1, 8] for P pixels and an N×N map.
+/// One gather pass costs about 3.5 P/N² of an iteration (76 ns per pixel
+/// against 22 ns per map line, docs/performance.md), so it takes at most about
+/// a sixth of the time: every 8th iteration for the Cornell box at 256², every
+/// iteration for a 64×48 image, whose few pixels are otherwise the noisiest part.
+int defaultGatherEvery(size_t pixels, int mapResolution);
 
 /// The ray-bundle integrator. `directions` supplies the global directions
 /// (uniformSphere(next2D())); nullptr = the stratified epochs of

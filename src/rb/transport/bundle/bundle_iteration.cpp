@@ -77,8 +77,10 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     m_sums.assign(3 * size_t(m_eye.width()) * size_t(m_eye.height()), 0.0);
     if (m_direct) m_directSums.assign(m_sums.size(), 0.0);
     if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSums.assign(m_sums.size(), 0.0);
-    if (options.gatherEvery < 1)
-        throw InputError("gather-every: must be >= 1, got " + std::to_string(options.gatherEvery));
+    if (options.gatherEvery < 0)
+        throw InputError("gather-every: must be >= 0, got " + std::to_string(options.gatherEvery));
+    if (m_options.gatherEvery == 0)
+        m_options.gatherEvery = defaultGatherEvery(size_t(m_eye.width()) * size_t(m_eye.height()), m_mapResolution);
     if (options.eyeDirectEvery < 1)
         throw InputError("eye-direct-every: must be >= 1, got " + std::to_string(options.eyeDirectEvery));
     // L_0 = Le (transported part, plus the direct light D), known along the

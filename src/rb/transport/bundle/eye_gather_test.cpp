@@ -5,6 +5,7 @@
 #include "rb/geometry/patch.h"
 #include "rb/sampling/rng.h"
 #include "rb/sampling/warp.h"
+#include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/eye_gather.h"
 
 #include <gtest/gtest.h>
@@ -105,6 +106,16 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
     // patch average over the floor could not tell from the lit ones.
     EXPECT_GT(checked, 1000);
     EXPECT_GT(occluded, 20);
+}
+
+TEST(EyeGather, PassesAreAsRareAsTheirCostAgainstTheMapsAsks) {
+    // ceil(20 P / N²) in [1, 8]: the Cornell box at 256² with its 408² map, a
+    // 64×48 image, and the clamps.
+    EXPECT_EQ(defaultGatherEvery(256 * 256, 408), 8);
+    EXPECT_EQ(defaultGatherEvery(256 * 256, 1024), 2);
+    EXPECT_EQ(defaultGatherEvery(64 * 48, 438), 1);
+    EXPECT_EQ(defaultGatherEvery(4096 * 4096, 128), 8);
+    EXPECT_EQ(defaultGatherEvery(1, 1), 8);
 }
 
 TEST(EyeGather, RadiusShrinksAsPhotonMappingsDoes) {
