@@ -1,4 +1,4 @@
-# Ray-bundle iteration: ms per phase and iterations/s (DESIGN §6 "keep measured numbers").
+# Ray-bundle iteration: ms per phase and iterations/s (docs/performance.md).
 add_executable(bench_bundle bench_bundle.cpp)
 target_link_libraries(bench_bundle PRIVATE rb_bundle benchmark::benchmark rb_warnings)
 # Error against wall time with and without shadow-ray direct light (docs/data/direct_light.csv).

@@ -1,5 +1,5 @@
 // Each built-in paper scene renders with the ray-bundle method without NaN or
-// Inf, and gives a non-black image (every scene is lit, DESIGN §3).
+// Inf, and gives a non-black image (every scene is lit).
 #include "rb/scene/loader.h"
 #include "rb/transport/bundle/bundle.h"
 

@@ -3,7 +3,7 @@
 //
 // Conventions (read these before writing a BSDF or an integrator):
 // - Every direction is a unit vector in the local shading frame (z = shading
-//   normal) and points AWAY from the surface (DESIGN §1, pbrt, Mitsuba).
+//   normal) and points AWAY from the surface (docs/algorithms.md, Conventions; as pbrt and Mitsuba).
 // - `wo` is the direction radiance leaves toward (the eye side of a path);
 //   `wi` is the direction radiance arrives from (the light side). So the
 //   rendering equation reads Lo(wo) = ∫ Li(wi) f(wi, wo) |cos θi| dwi.
@@ -47,7 +47,7 @@ public:
     /// fraction of the power arriving from wo that is scattered (the
     /// Radiance-mode integral exceeds 1 inside a denser medium).
     virtual Rgb albedo(Vec3 wo) const = 0;
-    /// Largest albedo over all wo and channels (the contraction bound λ of DESIGN §1).
+    /// Largest albedo over all wo and channels (the contraction bound λ of SK98 §2).
     virtual float maxAlbedo() const = 0;
     /// True if light passes to the other side (dielectrics).
     virtual bool transmits() const { return false; }

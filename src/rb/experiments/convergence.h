@@ -1,7 +1,7 @@
 #pragma once
 // The sequence experiment of SK98 §6.1 (Figure 7): run one integrator per
 // source of randomization points and record the relative L1 error against a
-// reference image at log-spaced iteration counts [DESIGN §4].
+// reference image at log-spaced iteration counts [SK98 Figures 7 and 10].
 
 #include "rb/image/film.h"
 #include "rb/render/integrator.h"

@@ -1,4 +1,4 @@
-# Embree stays PRIVATE: only ray_caster.cpp includes rtcore.h [STYLE §13].
+# Embree stays PRIVATE: only ray_caster.cpp includes rtcore.h.
 rb_module(NAME geometry
   SOURCES patch.cpp camera.cpp ray_caster.cpp
   DEPS rb_core

@@ -1,7 +1,7 @@
 #pragma once
 // A patch is the finite element of stochastic iteration: a planar triangle with
 // one material. Radiance is constant over a patch in any given direction
-// (DESIGN §3), so the patch is also the unit of per-patch state.
+// (SK98 §5), so the patch is also the unit of per-patch state.
 
 #include "rb/core/vec.h"
 

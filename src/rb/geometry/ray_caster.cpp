@@ -14,7 +14,7 @@ namespace rb {
 namespace {
 
 // An Embree API error is a bug in how we drive Embree (bad buffer, use after
-// release), never bad user input, so it aborts like RB_CHECK [STYLE §9, §13].
+// release), never bad user input, so it aborts like RB_CHECK.
 void embreeErrorFunction(void* /*userPtr*/, RTCError code, const char* message) {
     std::fprintf(stderr, "%s:%d: internal check failed: Embree error %d: %s\n", __FILE__, __LINE__,
                  int(code), message ? message : "(no message)");

@@ -16,7 +16,7 @@ struct RenderSettings {
     /// Worker threads; 0 = all hardware threads.
     int threads = 0;
     bool quiet = false;
-    /// Iterations discarded before averaging starts (burn-in, DESIGN §1).
+    /// Iterations discarded before averaging starts (burn-in, SK98 §2).
     int64_t burnIn = 0;
     /// Write the image every this many iterations / seconds (0 = only at the end).
     int64_t writeEveryIterations = 0;

@@ -10,7 +10,7 @@ static constexpr double kModulus = 100000.0;
 PiFracSequence::PiFracSequence(uint64_t seed) : m_q(kPiD + double(seed % 100000u)) {}
 
 double PiFracSequence::next1D() {
-    // q_n = {(π-2)·q_{n-1} mod 100000} [SK98 §6.1; DESIGN §4]: the recurrence
+    // q_n = {(π-2)·q_{n-1} mod 100000} [SK98 §6.1]: the recurrence
     // keeps the unreduced value Q (the mod bounds it so a double keeps ~36
     // fractional bits); the point is its fractional part. fmod is exact.
     m_q = std::fmod((kPiD - 2.0) * m_q, kModulus);

@@ -1,5 +1,5 @@
 #pragma once
-// Source of randomization points for an iteration (DESIGN §4). Operator B draws
+// Source of randomization points for an iteration (SK98 §6.1). Operator B draws
 // one 2-D point per iteration (the global direction), operator A one 6-D point
 // per step (light_vertex.h). Sequences that are not random (Halton, Hammersley,
 // ...) implement the same interface.

@@ -11,7 +11,7 @@ namespace {
 
 using Maker = std::function<std::unique_ptr<PointSequence>(uint64_t seed)>;
 
-// One table: names, order of listing, constructors [STYLE §2.5].
+// One table: names, order of listing, constructors.
 const std::vector<std::pair<std::string, Maker>>& registry() {
     static const std::vector<std::pair<std::string, Maker>> table = {
         {"pcg", [](uint64_t s) { return std::make_unique<PcgSequence>(s); }},

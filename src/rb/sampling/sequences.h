@@ -1,6 +1,6 @@
 #pragma once
 // The sources of randomization points compared in the sequence experiment
-// [DESIGN §4; SK98 §6.1, Figure 7]: classic pseudo-random generators (C rand(),
+// [SK98 §6.1, Figure 7]: classic pseudo-random generators (C rand(),
 // drand48), 1-uniform low-discrepancy sequences (Halton, Hammersley), the
 // paper's frac(π^n) variant, and randomly scrambled low-discrepancy points
 // (Owen-scrambled Sobol, Cranley–Patterson rotated Halton). PCG (sequence.h)

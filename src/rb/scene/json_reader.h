@@ -1,7 +1,7 @@
 #pragma once
 // Checked access to a parsed JSON scene: every read names the JSON pointer of
 // the value and, through JsonPositions, its line and column; keys that were
-// never read are errors that list the valid ones [STYLE §6-7].
+// never read are errors that list the valid ones (docs/scene-format.md).
 
 #include "rb/core/error.h"
 #include "rb/core/rgb.h"

@@ -55,7 +55,7 @@ CameraDesc parseCamera(JsonObject o) {
     return c;
 }
 
-// ---- materials: one parser per type, in one table [STYLE §5].
+// ---- materials: one parser per type, in one table, so that a new type is one entry.
 using MaterialParser = std::function<void(JsonObject&, MaterialDesc&)>;
 
 void parseLambert(JsonObject& o, MaterialDesc& m) { m.reflectance = o.color("reflectance", Rgb(0.5f), 1.0f); }

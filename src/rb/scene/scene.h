@@ -70,7 +70,7 @@ public:
     /// Total emitted power Φe = Σ π Le A over emitting patches (RGB, watts per channel
     /// in scene units), plus nothing for the environment, which has no finite area.
     Rgb emittedPower() const { return m_emitters.totalPower(); }
-    /// Largest directional albedo of any material (contraction λ, DESIGN §1).
+    /// Largest directional albedo of any material (the contraction λ of the transport operator, SK98 §2).
     float maxAlbedo() const;
 
     /// Render defaults from the scene file (empty for built-ins and plain OBJ/PLY).

@@ -1,5 +1,5 @@
 #pragma once
-// Plain-data description of a scene, between parsing and building [STYLE §8]:
+// Plain-data description of a scene, between parsing and building:
 // the JSON parser, the OBJ/PLY importers and the built-in scenes each fill a
 // SceneDesc; buildScene() (builder.h) turns it into a Scene in one place
 // (tessellation, BSDFs, ray caster). Tests can build scenes in code with it.

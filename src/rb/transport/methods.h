@@ -1,5 +1,5 @@
 #pragma once
-// The name table of rendering methods (STYLE §5): one place maps a --method
+// The name table of rendering methods: one place maps a --method
 // name to its integrator, and an unknown name lists every valid one.
 
 #include "rb/render/integrator.h"

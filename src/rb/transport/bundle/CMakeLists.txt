@@ -1,4 +1,4 @@
-# Operator B: global ray-bundle stochastic iteration (DESIGN §3).
+# Operator B: global ray-bundle stochastic iteration (SK98 §5).
 rb_module(NAME bundle
   SOURCES
     bundle_options.cpp

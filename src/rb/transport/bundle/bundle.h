@@ -1,6 +1,6 @@
 #pragma once
 // Operator B of stochastic iteration: global ray-bundle transfer, the paper's
-// main method [SK98 §5–6; DESIGN §3]. One uniformly random global direction
+// main method [SK98 §5–6]. One uniformly random global direction
 // per iteration; the radiance of every patch is transferred along it at once
 // through a visibility map, reflected into the next direction, and reflected
 // toward the eye for the image estimate. By default the light reflected once
@@ -84,7 +84,7 @@ struct BundleOptions {
     /// each sender's direct light at the point its line hits, by one shadow ray
     /// there, instead of the sender patch's average (DirectLight::pointDirect).
     bool gatherSenders = false;
-    /// How the iterations are combined [SK98 §2.1; DESIGN §1; docs/algorithms.md].
+    /// How the iterations are combined [SK98 §2.1; docs/algorithms.md].
     /// Normal: L_n = Le + T*_n L_{n-1}, the image is the average of the n estimates.
     /// Semi: the radiance carried on is itself the running average,
     ///   L_n = α_n (Le + T*_n L_{n-1}) + (1-α_n) L_{n-1}, α_n = 1/n; it needs the
@@ -120,7 +120,7 @@ int defaultGatherEvery(size_t pixels, int mapResolution);
 /// (uniformSphere(next2D())); nullptr = the stratified epochs of
 /// EpochStrataSequence(settings.seed) (sequences.h). The raster
 /// rotation and shift come from a separate Rng(settings.seed, own stream), so
-/// that sequence experiments change only the directions (DESIGN §4).
+/// that sequence experiments change only the directions (SK98 §6.1).
 std::unique_ptr<Integrator> makeBundleIntegrator(const Scene& scene, const RenderSettings& settings,
                                                  const BundleOptions& options = {},
                                                  std::unique_ptr<PointSequence> directions = nullptr);

@@ -1,5 +1,5 @@
 // The Integrator face of the ray-bundle method, in any of its iteration schemes
-// with burn-in (DESIGN §1): the first settings.burnIn iterations are run but not
+// with burn-in (SK98 §2): the first settings.burnIn iterations are run but not
 // averaged (D-step rounds that up to a walk start, bundle_iteration.h).
 
 #include "rb/core/check.h"

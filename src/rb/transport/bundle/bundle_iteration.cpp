@@ -16,7 +16,7 @@ namespace rb {
 namespace {
 
 /// Own stream for the raster rotation and shift, so that the direction sequence
-/// is the only thing a sequence experiment changes (DESIGN §4).
+/// is the only thing a sequence experiment changes (SK98 §6.1).
 constexpr uint64_t kRasterStream = 0xb0d1e5ull;
 
 }  // namespace

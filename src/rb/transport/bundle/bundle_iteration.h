@@ -1,5 +1,5 @@
 #pragma once
-// One chain of ray-bundle stochastic iteration (DESIGN §3), with its state and
+// One chain of ray-bundle stochastic iteration (SK98 §5), with its state and
 // per-phase timing. The Integrator (bundle_integrator.cpp) is a thin wrapper;
 // tests and benchmarks use this class directly.
 

@@ -1,4 +1,4 @@
-// Cross-method (DESIGN §6): the ray-bundle method against the independent path
+// Cross-method (docs/algorithms.md): the ray-bundle method against the independent path
 // tracer on the same tessellated Cornell boxes (diffuse; and glossy Phong floor
 // + rough gold block), 10k patches, 64×64. Heavy: its own binary, label "slow".
 //

@@ -1,4 +1,4 @@
-// Exact vs painter's engine on hand-built patch sets (DESIGN §3.2).
+// Exact vs painter's engine on hand-built patch sets (SK98 §5).
 
 #include "rb/core/math.h"
 #include "rb/geometry/patch.h"

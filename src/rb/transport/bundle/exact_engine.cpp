@@ -1,5 +1,5 @@
 // Exact engine: every global line's hits sorted by their true depth along d
-// (DESIGN §3.2). Parallel and deterministic:
+// (SK98 §5). Parallel and deterministic:
 //   1. per patch chunk, rasterize into one fragment list, then group it by
 //      raster band (counting sort, stable: patch order within each band);
 //   2. per band, bucket the band's fragments by pixel (counting sort) and sort

@@ -1,5 +1,5 @@
 #pragma once
-// Step 4 of a ray-bundle iteration (DESIGN §3.4): the image estimate
+// Step 4 of a ray-bundle iteration (SK98 §5): the image estimate
 //   P(x) = Le_i(ωeye) + w Σ_{ωi ∈ {+d,-d}} f_i(x; ωi, ωeye) I_i(ωi)
 // for the visible point x of each pixel sample, on patch i, from the incoming
 // radiance of this iteration's transfer (before it is reflected into d').

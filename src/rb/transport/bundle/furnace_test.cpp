@@ -1,4 +1,4 @@
-// Furnace (DESIGN §6): a closed tessellated sphere, uniform Le and diffuse
+// Furnace (docs/algorithms.md): a closed tessellated sphere, uniform Le and diffuse
 // albedo ρ, has L = Le/(1-ρ) everywhere — for the patch-projected operator too,
 // since a constant L is exactly representable. Both engines, both transfers.
 
@@ -58,7 +58,7 @@ void checkFurnace(const FurnaceCase& c) {
     const int K = 40, batches = 10, length = 40, M = batches * length;
     test::BatchMeans bm = test::runBatches(it, K, batches, length);
     const double rho = c.albedo, Le = c.emission;
-    // Energy defect of normal iteration [DESIGN §1]: iteration n (1-based)
+    // Energy defect of normal iteration [SK98 §2]: iteration n (1-based)
     // carries bounces 0..n, so averaging n = K+1..K+M misses on average
     // Le/(1-ρ) · ρ^{K+2}(1-ρ^M)/((1-ρ)M) — below 1e-6 here, kept for honesty.
     const double expected = Le / (1 - rho) - Le / (1 - rho) * std::pow(rho, K + 2) * (1 - std::pow(rho, M)) / ((1 - rho) * M);

@@ -1,5 +1,5 @@
 #pragma once
-// Per-patch data of the ray-bundle method (DESIGN §3): static geometry in
+// Per-patch data of the ray-bundle method (SK98 §5): static geometry in
 // structure-of-arrays form, and the O(n) iteration state — radiance L and
 // incoming radiance I, each only for the current direction pair ±d.
 

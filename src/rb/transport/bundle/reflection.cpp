@@ -1,4 +1,4 @@
-// Why this estimator is unbiased [SK98 eqs. 30–34; DESIGN §3]:
+// Why this estimator is unbiased [SK98 eqs. 30–34, §5]:
 //
 // The projected transport operator for patch i is
 //   (T_F L)_i(ωo) = ∫_S² f_i(ωi, ωo) Σ_j A(i,j,ωi)/A_i · L_j(-ωi) dωi,

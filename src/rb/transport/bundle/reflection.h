@@ -1,5 +1,5 @@
 #pragma once
-// Step 3 of a ray-bundle iteration (DESIGN §3.3): reflect the incoming radiance
+// Step 3 of a ray-bundle iteration (SK98 §5): reflect the incoming radiance
 // of direction pair ±d into the next pair ±d'.
 
 #include "rb/core/math.h"

@@ -1,4 +1,4 @@
-// Semi- and D-step iteration on a diffuse scene [SK98 §2.1; DESIGN §1]: the
+// Semi- and D-step iteration on a diffuse scene [SK98 §2.1]: the
 // Cornell box, whose materials are all Lambertian, must come out as with normal
 // iteration, wall by wall, with the shadow-ray direct light on. The furnace
 // checks of the schemes are in scheme_test.cpp.

@@ -1,4 +1,4 @@
-// Iteration schemes [SK98 §2.1; DESIGN §1]: normal, semi- and D-step iteration
+// Iteration schemes [SK98 §2.1]: normal, semi- and D-step iteration
 // reach the same answer, and each one's energy defect is what its definition
 // predicts and shrinks with burn-in.
 //
@@ -97,7 +97,7 @@ TEST(Schemes, ExpectationsOfTheSchemeDefinitionsAreConsistent) {
         EXPECT_NEAR(expected(s, 0.9, 1, 400, 64, 8), 10.0, 1e-9) << schemeName(s);
 }
 
-// The energy defect [DESIGN §1]: with K = 0 each scheme misses a share of the
+// The energy defect [SK98 §2]: with K = 0 each scheme misses a share of the
 // higher bounces that its definition predicts (33% for normal iteration at
 // ρ = 0.8 and M = 8, 30% for D-step with D = 2, 45% for semi-iteration, whose
 // running average keeps the first, darkest states forever: its defect decays
@@ -128,7 +128,7 @@ TEST(Schemes, EnergyDefectIsAsPredictedAndShrinksWithBurnIn) {
                     schemeName(s).c_str(), L - cold.mean, cold.stdError, L - e0, K, L - warm.mean, warm.stdError,
                     L - eK);
     }
-    // DESIGN §1's bound for normal iteration: (1/M) λ²/(1-λ)² ‖Le‖.
+    // SK98 §2's bound for normal iteration: (1/M) λ²/(1-λ)² ‖Le‖.
     EXPECT_LE(L - expectedNormal(rho, le, 0, M), rho * rho / ((1 - rho) * (1 - rho)) * le / M);
 }
 

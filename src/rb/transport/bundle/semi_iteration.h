@@ -1,5 +1,5 @@
 #pragma once
-// Semi-iteration for the ray-bundle method [SK98 §2.1.1; DESIGN §1]:
+// Semi-iteration for the ray-bundle method [SK98 §2.1.1]:
 //   L'_n = Le + T*_n L_{n-1},   L_n = α_n L'_n + (1-α_n) L_{n-1},   α_n = 1/n.
 // Unlike normal iteration, the average is carried on into the next transfer,
 // so it must be kept for every direction at once, not only along the current

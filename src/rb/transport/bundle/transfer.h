@@ -1,6 +1,6 @@
 #pragma once
 // Transfer along the global lines once each hit knows its neighbours on the
-// line (DESIGN §3.2). Shared by the engines.
+// line (SK98 §5). Shared by the engines.
 
 #include "rb/transport/bundle/visibility_engine.h"
 

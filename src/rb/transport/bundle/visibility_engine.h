@@ -1,6 +1,6 @@
 #pragma once
 // The two ways of finding, for every global line of the visibility map, the
-// consecutive surface hits along d (DESIGN §3.2), and the transfer along them:
+// consecutive surface hits along d (SK98 §5), and the transfer along them:
 //   light going along +d: I_{p_{k+1}}(ωi = -d) += δ²/A_{p_{k+1}} · L_{p_k}(+d)
 //   light going along -d: I_{p_k}(ωi = +d)     += δ²/A_{p_k}     · L_{p_{k+1}}(-d)
 // The first hit of a line receives the environment from -d, the last from +d.

@@ -1,5 +1,5 @@
 #pragma once
-// The visibility map of one ray-bundle iteration (DESIGN §3.1): an orthographic
+// The visibility map of one ray-bundle iteration (SK98 §5): an orthographic
 // N×N raster on the plane ⟂ d that covers the scene's bounding sphere. Every
 // pixel centre is one global line along d.
 //

@@ -1,4 +1,4 @@
-// The visibility map alone: fill rule and unbiased pixel-count areas (DESIGN §3.1).
+// The visibility map alone: fill rule and unbiased pixel-count areas (SK98 §5).
 
 #include "rb/core/frame.h"
 #include "rb/core/math.h"

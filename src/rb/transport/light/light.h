@@ -1,6 +1,6 @@
 #pragma once
 // Operator A of SK98 §4 (a single ray per iteration carrying the whole power of
-// the current radiance, DESIGN §2) and classic light tracing with Russian
+// the current radiance, SK98 §4) and classic light tracing with Russian
 // roulette, both as Integrators for the render loop.
 //
 // Both methods average over a FIXED number of independent chains, each with its
@@ -38,7 +38,7 @@ struct LightOptions {
     std::string describe() const;
 };
 
-/// --method light: SK98 §4 stochastic iteration with one ray per step [DESIGN §2].
+/// --method light: SK98 §4 stochastic iteration with one ray per step.
 /// With `points`, the sequence experiment's form [SK98 §6.1]: a single chain
 /// (the paper's "single walk") whose randomization points, one 6-D point per
 /// step (single_ray.h), all come from that sequence; options.chains is ignored.

@@ -1,4 +1,4 @@
-// Cross-method check [DESIGN §6]: both light methods agree with the independent
+// Cross-method check [docs/algorithms.md]: both light methods agree with the independent
 // path tracer on the Cornell box, per wall (pixels grouped by the scene object
 // their centre ray hits first) and over the whole image (relative L1).
 #include "rb/bsdf/materials.h"

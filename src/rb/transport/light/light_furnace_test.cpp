@@ -1,4 +1,4 @@
-// Furnace [DESIGN §6]: a closed sphere with uniform emission Le and Lambertian
+// Furnace [docs/algorithms.md]: a closed sphere with uniform emission Le and Lambertian
 // albedo ρ has L = Le/(1-ρ) everywhere. This checks the splat normalisation
 // (pinhole importance, cosines, 1/d²), the emitter weights and the chain's
 // Russian roulette of both light methods at once. A wide 90° camera makes a
@@ -67,7 +67,7 @@ void expectFurnace(test::LightMethod method, const FurnaceCase& c, int raysPerIt
     const double steps = double(raysPerIteration) * kIterations;
     if (method == test::LightMethod::SingleRay && walkLength == 1) {
         // Normal iteration over M steps per chain misses (k-1)/M of bounce k:
-        // Σ_k (k-1) ρ^k Le / M = Le ρ²/((1-ρ)² M) [DESIGN §1, energy defect].
+        // Σ_k (k-1) ρ^k Le / M = Le ρ²/((1-ρ)² M) [SK98 §2, energy defect].
         expected -= le * rho * rho / ((1 - rho) * (1 - rho) * steps);
     } else if (method == test::LightMethod::SingleRay) {
         // D-step: walk w (0-based) holds bounces 0..(w+1)D, so the average over

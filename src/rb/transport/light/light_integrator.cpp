@@ -1,6 +1,6 @@
 // The driver shared by --method light and --method lighttrace: fixed chains,
 // per-chain splat lists merged in chain order, normal iteration averaging with
-// burn-in [DESIGN §1], plus the deterministic M·Le image.
+// burn-in [SK98 §2], plus the deterministic M·Le image.
 
 #include "rb/transport/light/light.h"
 

@@ -16,7 +16,7 @@ LightVertex makeLightVertex(const Scene& scene, const Ray& ray, const Hit& hit, 
     v.p = patch.point(hit.bary);
     v.ng = patch.ng;
     // Flat patches take ng itself, so the correction below is exactly 1 and the
-    // carried power follows SK98's recursion to the last bit [DESIGN §2].
+    // carried power follows SK98's recursion to the last bit [SK98 §4].
     v.flat = patch.n[0] == patch.ng && patch.n[1] == patch.ng && patch.n[2] == patch.ng;
     v.ns = v.flat ? patch.ng : patch.shadingNormal(hit.bary);
     v.frame = Frame(v.ns);

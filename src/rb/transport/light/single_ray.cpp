@@ -64,7 +64,7 @@ std::optional<Splat> SingleRayChain::step() {
 
     ++m_stats.rays;
     std::optional<Hit> hit = m_scene->rays().intersect(*ray);
-    if (!hit) return std::nullopt;  // the ray left the scene: no point [DESIGN §2]
+    if (!hit) return std::nullopt;  // the ray left the scene: no point [SK98 §4]
     m_point = makeLightVertex(*m_scene, *ray, *hit, power);
     m_stats.maxCarriedLuminance = std::max(m_stats.maxCarriedLuminance, double(power.luminance()));
 

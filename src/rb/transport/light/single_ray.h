@@ -1,5 +1,5 @@
 #pragma once
-// One chain of SK98 §4's single-ray stochastic iteration [DESIGN §2].
+// One chain of SK98 §4's single-ray stochastic iteration.
 //
 // State: a point x_n that received power Φ_n from ω_n, or none. One step:
 //   a      = albedo(x_n, ω_n)                        (RGB, Bsdf::albedo)
@@ -43,7 +43,7 @@ public:
     /// The chain's random numbers come from rb::Rng(seed, stream) only.
     SingleRayChain(const Scene& scene, uint64_t seed, uint64_t stream, int walkLength = 1);
     /// The chain's randomization points come from `points`, one 6-D point per
-    /// step [SK98 §6.1; DESIGN §4]: (branch, patch or lobe, point on the patch
+    /// step [SK98 §6.1]: (branch, patch or lobe, point on the patch
     /// (2), direction (2)); a scatter step leaves the point's coordinates unused.
     SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence> points, int walkLength = 1);
 

@@ -1,5 +1,5 @@
 // Reproducibility: RNG streams belong to (seed, iteration, tile), never to a
-// thread, so the image is bit-identical for any thread count [STYLE §13].
+// thread, so the image is bit-identical for any thread count.
 #include "rb/scene/loader.h"
 #include "rb/transport/path_tracer/path_test_util.h"
 

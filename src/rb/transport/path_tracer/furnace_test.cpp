@@ -1,5 +1,5 @@
 // Furnace: a closed sphere with uniform emission Le and diffuse albedo ρ has
-// L = Le/(1-ρ) everywhere, for every tessellation [DESIGN §6].
+// L = Le/(1-ρ) everywhere, for every tessellation [docs/algorithms.md].
 #include "rb/scene/loader.h"
 #include "rb/transport/path_tracer/path_test_util.h"
 

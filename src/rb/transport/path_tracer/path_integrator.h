@@ -14,7 +14,7 @@ namespace rb {
 
 class PathTracer final : public Integrator {
 public:
-    /// Tile edge in pixels. Tiles, not threads, own RNG streams [STYLE §13].
+    /// Tile edge in pixels. Tiles, not threads, own RNG streams.
     static constexpr int kTileSize = 16;
 
     PathTracer(const Scene& scene, const RenderSettings& settings, const PathTracerOptions& options);

@@ -1,5 +1,5 @@
 #pragma once
-// The reference path tracer (DESIGN §6 "cross-method"): an independent, unbiased
+// The reference path tracer (docs/algorithms.md): an independent, unbiased
 // estimator to check the stochastic-iteration operators against. BSDF sampling
 // and next-event estimation on the area emitters, combined by MIS with the power
 // heuristic [Veach 1997, §9.2]; Russian roulette ends paths.
