@@ -76,6 +76,17 @@ LoadOptions SceneFlags::loadOptions() const {
     return o;
 }
 
+LoadOptions SceneFlags::loadOptionsFor(bool bundle) const {
+    LoadOptions o = loadOptions();
+    if (bundle) {
+        o.minimumPatches = kBundleMinimumPatches;
+        if (maxEdgeFraction < 0) o.maxEdgeFraction = float(kBundleMaxEdgeFraction);
+    } else {
+        o.splitContacts = false;  // only a patch average mixes the buried part in
+    }
+    return o;
+}
+
 void MethodFlags::add(CLI::App& app) {
     app.add_option("--method", settings.method, "bundle (default), path, light or lighttrace");
     app.add_option("--seed", settings.seed, "Random seed; the same seed and thread count give the same image");
@@ -108,9 +119,6 @@ void MethodFlags::add(CLI::App& app) {
     app.add_option("--average-direct", options.bundle.averageDirect,
                    "bundle: --direct shadow: diffuse patches send the average of their shadow-ray estimates (on, "
                    "default) or only this iteration's (off)");
-    app.add_option("--gather-senders", options.bundle.gatherSenders,
-                   "bundle: --gather line, --direct shadow: the senders' direct light by a shadow ray at the point "
-                   "each line hits them (on) or their patch average (off, default)");
     app.add_option("--scheme", scheme, "bundle: iteration scheme, normal (default), semi (diffuse scenes only) "
                                        "or dstep; light: normal or dstep");
     app.add_option("--walk-length", options.bundle.walkLength, "bundle, light: D of --scheme dstep (default 8)");

@@ -32,6 +32,10 @@ struct SceneFlags {
     void add(CLI::App& app);
     /// Validates the flags (InputError on bad values) and turns them into LoadOptions.
     LoadOptions loadOptions() const;
+    /// The same with what the ray-bundle method asks of the scene when `bundle`
+    /// (kBundleMinimumPatches, kBundleMaxEdgeFraction, the contact cut) and the
+    /// scene as modelled otherwise.
+    LoadOptions loadOptionsFor(bool bundle) const;
 };
 
 /// Flags of the rendering methods and the run (seed, threads, burn-in),

@@ -92,13 +92,7 @@ int ConvergeCommand::run() {
     std::optional<tbb::global_control> threadLimit;
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
-    LoadOptions loadOptions = sceneFlags.loadOptions();
-    if (!light) {
-        loadOptions.minimumPatches = kBundleMinimumPatches;
-        if (sceneFlags.maxEdgeFraction < 0) loadOptions.maxEdgeFraction = float(kBundleMaxEdgeFraction);
-    } else {
-        loadOptions.splitContacts = false;  // only a patch average mixes the buried part in
-    }
+    const LoadOptions loadOptions = sceneFlags.loadOptionsFor(!light);
     auto scene = loadScene(sceneFlags.scene, loadOptions);
     for (const auto& [label, s] : series)
         if (s.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(*scene);  // before the reference run

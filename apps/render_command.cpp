@@ -61,13 +61,7 @@ int RenderCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
-    LoadOptions loadOptions = sceneFlags.loadOptions();
-    if (settings.method == "bundle") {
-        loadOptions.minimumPatches = kBundleMinimumPatches;
-        if (sceneFlags.maxEdgeFraction < 0) loadOptions.maxEdgeFraction = float(kBundleMaxEdgeFraction);
-    } else {
-        loadOptions.splitContacts = false;  // only a patch average mixes the buried part in
-    }
+    const LoadOptions loadOptions = sceneFlags.loadOptionsFor(settings.method == "bundle");
     auto scene = loadScene(sceneFlags.scene, loadOptions);
     auto integrator = createIntegrator(*scene, settings, methodFlags.options);
     if (!settings.quiet) {

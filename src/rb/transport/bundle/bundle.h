@@ -80,10 +80,6 @@ struct BundleOptions {
     /// With Direct::Shadow: diffuse patches send the average of all their
     /// shadow-ray estimates so far, not only this iteration's (DirectAverage).
     bool averageDirect = true;
-    /// With Direct::Shadow, Gather::Line and normal iteration: the gather reads
-    /// each sender's direct light at the point its line hits, by one shadow ray
-    /// there, instead of the sender patch's average (DirectLight::pointDirect).
-    bool gatherSenders = false;
     /// How the iterations are combined [SK98 §2.1; docs/algorithms.md].
     /// Normal: L_n = Le + T*_n L_{n-1}, the image is the average of the n estimates.
     /// Semi: the radiance carried on is itself the running average,

@@ -125,12 +125,6 @@ void BundleIteration::step(bool estimateImage) {
         if (lines && m_estimates % m_options.gatherEvery == 0) {
             lineSet.emplace(*lines, map, m_geometry, m_L, m_scene.environment(),
                             gatherRadius(m_options.gatherRadius, m_gatherEstimates));
-            // Only normal iteration sends D with every L; semi-iteration's L is
-            // an average and D-step's carries D at walk starts only.
-            if (m_direct && m_options.scheme == BundleOptions::Scheme::Normal && m_options.gatherSenders) {
-                lineSet->light = m_direct.get();
-                lineSet->patchDirect = &m_D;
-            }
             gather = {&*lineSet, &m_gatherSums, m_gatherEstimates};
         }
         EyeDirectPass direct;

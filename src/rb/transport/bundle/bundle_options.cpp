@@ -24,8 +24,6 @@ std::string BundleOptions::describe() const {
     if (direct == Direct::Shadow)
         os << " shadow-area-fraction=" << shadowAreaFraction << " eye-direct-every=" << eyeDirectEvery
            << " average-direct=" << (averageDirect ? "on" : "off");
-    if (direct == Direct::Shadow && gather == Gather::Line)
-        os << " gather-senders=" << (gatherSenders ? "on" : "off");
     os << " scheme=" << schemeName(scheme);
     if (scheme == Scheme::DStep) os << " walk-length=" << walkLength;
     return os.str();

@@ -122,17 +122,6 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
     }, tbb::simple_partitioner());
 }
 
-Rgb DirectLight::pointDirect(uint32_t patch, Vec3 y, Vec3 wo, Rng& rng) const {
-    const EmitterConnection e = connectToEmitter(m_sampler, y, rng);
-    if (!e.valid()) return {};
-    const Frame& f = m_geometry.frames[patch];
-    const Vec3 in = f.toLocal(e.wi);
-    const Rgb fr = evalBsdf(m_geometry.materials[m_geometry.material[patch]], in, f.toLocal(wo));
-    if (fr.isBlack()) return {};
-    if (m_scene.rays().occluded(spawnRayTo(y, m_geometry.patches[patch].ng, e.sample.p, e.sample.n))) return {};
-    return fr * e.Le * (std::fabs(in.z) / e.pdfW);
-}
-
 Rgb DirectLight::eyeDirect(const ItemSample& s, Vec3 uLight, Rng& rng) const {
     if (s.patch == kNoPatch || m_sampler.empty()) return {};
     const Patch& patch = m_scene.patch(s.patch);

@@ -69,13 +69,6 @@ public:
     /// the average instead (DirectAverage); others keep the fresh estimate.
     void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average = nullptr) const;
 
-    /// D_i(ωo) at the point y of patch i instead of at a uniform point: one
-    /// shadow ray from y, same estimator as patchDirect. The per-point gather
-    /// swaps it for the sender's patch average, so that the light reaching an
-    /// eye point after one bounce follows the shadows and falloff across the
-    /// sender patch (docs/algorithms.md, "Senders' direct light per point").
-    Rgb pointDirect(uint32_t patch, Vec3 y, Vec3 wo, Rng& rng) const;
-
     /// (T Le_S) at the visible point of item sample s toward the eye: NEE on the
     /// shadow emitters, and for non-diffuse BSDFs also one BSDF-sampled ray,
     /// combined by the power heuristic. A BSDF ray that hits a non-shadow

@@ -20,15 +20,6 @@ constexpr int kRowsPerTask = 4;
 constexpr float kSmoothCos = 0.7f;
 /// Stream of the eye NEE of (round, row task), apart from all other streams.
 constexpr uint64_t kEyeDirectStream = 0x2e1ull << 52;
-/// Stream of the gather's sender shadow rays of (round, row task).
-constexpr uint64_t kEyeGatherStream = 0x2e2ull << 52;
-
-/// The incoming sides the image estimate reads at sample s (see phong()).
-unsigned gatherSides(const BundleMaterial& m, const ItemSample& s, Vec3 d, bool twoWay) {
-    if (!twoWay) return kGatherMinus;
-    if (!m.diffuse) return kGatherBoth;
-    return dot(s.normal, d) * s.cosEye < 0 ? kGatherMinus : kGatherPlus;
-}
 }  // namespace
 
 EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options,
@@ -157,8 +148,6 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
         for (int task = r.begin(); task != r.end(); ++task) {
             int y0 = task * kRowsPerTask, y1 = std::min(H, y0 + kRowsPerTask);
             Rng rng(light ? light->seed() : 0, kEyeDirectStream + (uint64_t(direct.round) << 20) + uint64_t(task));
-            Rng gatherRng(lines && lines->light ? lines->light->seed() : 0,
-                          kEyeGatherStream + (uint64_t(gather.round) << 20) + uint64_t(task));
             for (size_t p = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W); p < end; ++p) {
                 if (light) {
                     Rgb Pd;
@@ -194,9 +183,7 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                     const ItemSample& s = m_items.at((gatherFirst + j) % S, p);
                     if (s.patch == kNoPatch) continue;
                     const Vec3 x = m_geometry.patches[s.patch].point(s.bary);
-                    const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
-                    const unsigned sides = gatherSides(m, s, d, twoWay);
-                    const PointIncoming at = gatherAtPoint(*lines, x, m_geometry.frames[s.patch].n, sides, gatherRng);
+                    const PointIncoming at = gatherAtPoint(*lines, x, m_geometry.frames[s.patch].n);
                     if (at.lines > 0)
                         C += phong(s, at.minus, at.plus, d, weight, twoWay) -
                              phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);

@@ -35,7 +35,7 @@ struct EyeDirectPass {
 struct EyeGatherPass {
     const GatherLines* lines = nullptr;   ///< nullptr: no gather in this call
     std::vector<double>* sums = nullptr;
-    int64_t round = 0;                    ///< gather passes made before this one (its RNG streams)
+    int64_t round = 0;                    ///< gather passes made before this one (its item-buffer samples)
 };
 
 class EyeEstimator {

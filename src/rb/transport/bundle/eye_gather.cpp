@@ -26,19 +26,7 @@ struct Plane {
 
 /// The line through lattice point (px, py), offset (a, b) world units along the
 /// raster axes from x: where it crosses x's plane, and what that crossing sees.
-/// What sender hit `h` of line (px, py) sends along `wo` (+d or -d): its patch
-/// radiance, with the patch-average direct light swapped for the one at the
-/// hit point when the gather has shadow rays.
-Rgb sent(const GatherLines& g, int px, int py, const LineHit& h, bool alongPlus, Rng& rng) {
-    const Rgb L = alongPlus ? g.radiance.plus[h.patch] : g.radiance.minus[h.patch];
-    if (!g.light) return L;
-    const Vec3 y = g.map.fromMap(px, py, double(h.depth));
-    const Rgb average = alongPlus ? g.patchDirect->plus[h.patch] : g.patchDirect->minus[h.patch];
-    return L - average + g.light->pointDirect(h.patch, y, alongPlus ? g.map.d : -g.map.d, rng);
-}
-
-LineSample sampleLine(const GatherLines& g, int px, int py, double a, double b, const Plane& plane, unsigned sides,
-                      Rng& rng) {
+LineSample sampleLine(const GatherLines& g, int px, int py, double a, double b, const Plane& plane) {
     LineSample out;
     std::span<const LineHit> hits = g.lines.line(px, py);
     if (hits.empty()) return out;
@@ -55,9 +43,8 @@ LineSample sampleLine(const GatherLines& g, int px, int py, double a, double b, 
     }
     if (own == hits.size()) return out;
     out.valid = true;
-    if (sides & kGatherMinus) out.minus = own > 0 ? sent(g, px, py, hits[own - 1], true, rng) : g.environment;
-    if (sides & kGatherPlus)
-        out.plus = own + 1 < hits.size() ? sent(g, px, py, hits[own + 1], false, rng) : g.environment;
+    out.minus = own > 0 ? g.radiance.plus[hits[own - 1].patch] : g.environment;
+    out.plus = own + 1 < hits.size() ? g.radiance.minus[hits[own + 1].patch] : g.environment;
     return out;
 }
 
@@ -67,7 +54,7 @@ float gatherRadius(float radius0, int64_t n) {
     return radius0 * float(std::pow(1.0 + double(n) / 64.0, -1.0 / 6.0));
 }
 
-PointIncoming gatherAtPoint(const GatherLines& g, Vec3 x, Vec3 ng, unsigned sides, Rng& rng) {
+PointIncoming gatherAtPoint(const GatherLines& g, Vec3 x, Vec3 ng) {
     const float radius = g.radius;
     PointIncoming out;
     const double nd = double(dot(ng, g.map.d));
@@ -89,7 +76,7 @@ PointIncoming gatherAtPoint(const GatherLines& g, Vec3 x, Vec3 ng, unsigned side
         // The nearest line alone: every lattice point but one is farther than 0.5.
         const int px = int(std::floor(mx + 0.5)), py = int(std::floor(my + 0.5));
         if (px < 0 || py < 0 || px >= n || py >= n) return out;
-        LineSample s = sampleLine(g, px, py, (double(px) - mx) * delta, (double(py) - my) * delta, plane, sides, rng);
+        LineSample s = sampleLine(g, px, py, (double(px) - mx) * delta, (double(py) - my) * delta, plane);
         if (s.valid) out = {s.minus, s.plus, 1};
     } else {
         const int x0 = std::max(0, int(std::ceil(mx - reach))), x1 = std::min(n - 1, int(std::floor(mx + reach)));
@@ -101,7 +88,7 @@ PointIncoming gatherAtPoint(const GatherLines& g, Vec3 x, Vec3 ng, unsigned side
             for (int px = x0; px <= x1; ++px) {
                 const double ox = double(px) - mx, oy = double(py) - my, d2 = ox * ox + oy * oy;
                 if (d2 > r2 && d2 >= nearestD2) continue;
-                LineSample s = sampleLine(g, px, py, ox * delta, oy * delta, plane, sides, rng);
+                LineSample s = sampleLine(g, px, py, ox * delta, oy * delta, plane);
                 if (!s.valid) continue;
                 if (d2 <= r2) {
                     out.minus += s.minus;

@@ -17,8 +17,6 @@
 // left, the caller falls back to the patch average.
 
 #include "rb/core/rgb.h"
-#include "rb/sampling/rng.h"
-#include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/patch_state.h"
 #include "rb/transport/bundle/visibility_engine.h"
 #include "rb/transport/bundle/visibility_map.h"
@@ -41,21 +39,11 @@ struct GatherLines {
     const PatchRadiance& radiance;  ///< L(±d) that the transfer read
     Rgb environment;
     float radius;                   ///< in map pixels (gatherRadius())
-    /// With shadow rays: the senders' direct light is read at the point each
-    /// line hits them (DirectLight::pointDirect) instead of their patch
-    /// average `patchDirect`, which `radiance` includes. nullptr: patch average.
-    const DirectLight* light = nullptr;
-    const PatchRadiance* patchDirect = nullptr;
 };
 
-/// Which of the two incoming radiances a gather computes: a diffuse point
-/// reflects toward the eye only what arrives on the eye's side.
-enum GatherSides : unsigned { kGatherMinus = 1, kGatherPlus = 2, kGatherBoth = 3 };
-
 /// The lines within g.radius map pixels of x's projection, or the nearest one
-/// when none is that close. ng: the geometric normal of x's patch. rng draws
-/// the senders' shadow rays (g.light).
-PointIncoming gatherAtPoint(const GatherLines& g, Vec3 x, Vec3 ng, unsigned sides, Rng& rng);
+/// when none is that close. ng: the geometric normal of x's patch.
+PointIncoming gatherAtPoint(const GatherLines& g, Vec3 x, Vec3 ng);
 
 /// The gather radius of estimate n (0-based): radius0 · (1 + n/64)^(-1/6), so
 /// that its width shrinks with the iterations as progressive photon mapping's

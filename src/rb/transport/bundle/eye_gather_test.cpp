@@ -88,7 +88,7 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
             bool hitMinus, hitPlus;
             const int before = seen(-1, hitMinus), after = seen(+1, hitPlus);
             if (before == -2 || after == -2) continue;
-            const PointIncoming at = gatherAtPoint(g, x, geometry.frames[0].n, kGatherBoth, rng);
+            const PointIncoming at = gatherAtPoint(g, x, geometry.frames[0].n);
             ASSERT_EQ(at.lines, 1);
             const float w = std::fabs(d.z);
             // Light going along +d reaches x from its predecessor, which sends L(+d).

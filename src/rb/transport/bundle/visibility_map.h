@@ -42,14 +42,6 @@ struct MapFrame {
         y = (qx * double(v.x) + qy * double(v.y) + qz * double(v.z) + radius) / delta - jitterY;
         depth = qx * double(d.x) + qy * double(d.y) + qz * double(d.z);
     }
-    /// The world point of lattice point (x, y) at `depth` along d: the inverse of toMap.
-    Vec3 fromMap(double x, double y, double depth) const {
-        const double a = (x + jitterX) * delta - radius, b = (y + jitterY) * delta - radius;
-        auto axis = [&](float c, float uc, float vc, float dc) {
-            return float(double(c) + a * double(uc) + b * double(vc) + depth * double(dc));
-        };
-        return {axis(center.x, u.x, v.x, d.x), axis(center.y, u.y, v.y, d.y), axis(center.z, u.z, v.z, d.z)};
-    }
     double pixelArea() const { return delta * delta; }
 };
 
