@@ -79,8 +79,8 @@ LoadOptions SceneFlags::loadOptions() const {
 LoadOptions SceneFlags::loadOptionsFor(bool bundle) const {
     LoadOptions o = loadOptions();
     if (bundle) {
-        o.minimumPatches = kBundleMinimumPatches;
-        if (maxEdgeFraction < 0) o.maxEdgeFraction = float(kBundleMaxEdgeFraction);
+        prepareBundleScene(o, /*edgeFractionGiven=*/maxEdgeFraction >= 0);
+        o.splitContacts = splitContacts;
     } else {
         o.splitContacts = false;  // only a patch average mixes the buried part in
     }

@@ -11,16 +11,6 @@
 
 namespace rb::cli {
 
-/// The ray-bundle method's default tessellation for coarsely modelled scenes: a
-/// finite-element method needs patches smaller than the features of the light,
-/// and 10k patches is where the Cornell box stops looking faceted.
-inline constexpr int kBundleMinimumPatches = 10000;
-/// ... and no patch edge longer than this fraction of the scene's bounding
-/// diameter: a sender's radiance is one value per patch, and the room's walls,
-/// modelled as one patch each, left 5.5% of finite-element bias at 64×48
-/// (docs/experiments.md). The Cornell box at 10k patches is far below it.
-inline constexpr double kBundleMaxEdgeFraction = 1.0 / 16.0;
-
 /// Scene-loading flags every subcommand that takes a SCENE accepts.
 struct SceneFlags {
     std::string scene;
@@ -33,7 +23,7 @@ struct SceneFlags {
     /// Validates the flags (InputError on bad values) and turns them into LoadOptions.
     LoadOptions loadOptions() const;
     /// The same with what the ray-bundle method asks of the scene when `bundle`
-    /// (kBundleMinimumPatches, kBundleMaxEdgeFraction, the contact cut) and the
+    /// (prepareBundleScene()) and the
     /// scene as modelled otherwise.
     LoadOptions loadOptionsFor(bool bundle) const;
 };

@@ -10,6 +10,7 @@
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
 #include "rb/sampling/sequence.h"
+#include "rb/scene/loader.h"
 #include "rb/scene/scene.h"
 
 #include <memory>
@@ -111,6 +112,21 @@ int defaultMapResolution(size_t patches);
 /// a sixth of the time: every 8th iteration for the Cornell box at 256², every
 /// iteration for a 64×48 image, whose few pixels are otherwise the noisiest part.
 int defaultGatherEvery(size_t pixels, int mapResolution);
+
+/// The method's default tessellation for coarsely modelled scenes: a
+/// finite-element method needs patches smaller than the features of the light,
+/// and 10k patches is where the Cornell box stops looking faceted.
+inline constexpr int kBundleMinimumPatches = 10000;
+/// ... and no patch edge longer than this fraction of the scene's bounding
+/// diameter: a sender's radiance is one value per patch, and the room's walls,
+/// modelled as one patch each, left 5.5% of finite-element bias at 64×48
+/// (docs/experiments.md). The Cornell box at 10k patches is far below it.
+inline constexpr double kBundleMaxEdgeFraction = 1.0 / 16.0;
+
+/// What the method asks of the scene on top of `options`: kBundleMinimumPatches,
+/// kBundleMaxEdgeFraction unless `edgeFractionGiven`, and the contact cut
+/// (contact_split.h; a patch average would mix a buried part in).
+void prepareBundleScene(LoadOptions& options, bool edgeFractionGiven = false);
 
 /// The ray-bundle integrator. `directions` supplies the global directions
 /// (uniformSphere(next2D())); nullptr = the stratified epochs of

@@ -45,6 +45,12 @@ std::string schemeName(BundleOptions::Scheme scheme) {
     return "?";
 }
 
+void prepareBundleScene(LoadOptions& options, bool edgeFractionGiven) {
+    options.minimumPatches = kBundleMinimumPatches;
+    if (!edgeFractionGiven) options.maxEdgeFraction = float(kBundleMaxEdgeFraction);
+    options.splitContacts = true;
+}
+
 int defaultMapResolution(size_t patches) {
     double n = std::round(4.0 * std::sqrt(double(patches)));
     return int(std::clamp(n, 128.0, 1024.0));

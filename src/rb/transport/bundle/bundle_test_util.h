@@ -108,6 +108,16 @@ inline std::vector<int> pixelObjects(const Scene& scene) {
     return obj;
 }
 
+/// Block index of each pixel for square blocks of `size` pixels, row by row
+/// from the top; a mask in the form pixelObjects() gives, for wallStats().
+inline std::vector<int> pixelBlocks(int width, int height, int size) {
+    std::vector<int> block(size_t(width) * size_t(height));
+    const int across = (width + size - 1) / size;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) block[size_t(y) * size_t(width) + size_t(x)] = (y / size) * across + x / size;
+    return block;
+}
+
 inline Film average(const std::vector<Film>& films, size_t from, size_t to) {
     Film out(films[0].width(), films[0].height());
     for (size_t p = 0; p < out.size(); ++p) {
