@@ -32,6 +32,7 @@ std::string builtinList() {
 }  // namespace
 
 void SceneFlags::add(CLI::App& app) {
+    m_app = &app;
     app.add_option("scene", scene, "A built-in scene (" + builtinList() + "; parameters as "
                                    "furnace:albedo=0.5,emission=0.5), or a .json, .obj, .ply or .bpt file")
         ->required();
@@ -76,103 +77,80 @@ LoadOptions SceneFlags::loadOptions() const {
     return o;
 }
 
-LoadOptions SceneFlags::loadOptionsFor(bool bundle) const {
+LoadOptions SceneFlags::loadOptionsFor(const Method& method) const {
     LoadOptions o = loadOptions();
-    if (bundle) {
-        prepareBundleScene(o, /*edgeFractionGiven=*/maxEdgeFraction >= 0);
-        o.splitContacts = splitContacts;
-    } else {
-        o.splitContacts = false;  // only a patch average mixes the buried part in
-    }
+    if (method.prepareScene) method.prepareScene(o, /*edgeFractionGiven=*/maxEdgeFraction >= 0);
+    if (m_app && m_app->count("--split-contacts") > 0) o.splitContacts = splitContacts;
     return o;
 }
 
-void MethodFlags::add(CLI::App& app) {
-    app.add_option("--method", settings.method, "bundle (default), path, light or lighttrace");
-    app.add_option("--seed", settings.seed, "Random seed; the same seed and thread count give the same image");
-    app.add_option("--sequence", options.sequence,
-                   "bundle, light: source of randomization points (default strata for bundle, pcg for light; "
-                   "rand, drand48, halton, hammersley, pin, sobol-owen, halton-cp); light then runs one chain");
-    app.add_option("--threads", settings.threads, "Worker threads (0 = all cores)");
-    app.add_option("--burn-in", settings.burnIn, "Discard the first K iterations (stochastic iteration)");
-    app.add_flag("-q,--quiet", settings.quiet, "No progress or log lines on stderr");
-    // Ray-bundle method.
-    app.add_option("--engine", engine, "bundle: visibility engine, exact (default) or painter");
-    app.add_option("--transfer", transfer, "bundle: two-way (default, w = 2π) or one-way (w = 4π)");
-    app.add_option("--map-resolution", options.bundle.mapResolution,
-                   "bundle: visibility map N x N (0 = from the patch count)");
-    app.add_option("--eye", eye, "bundle: image estimate, phong (default) or per-patch");
-    app.add_option("--gather", gather, "bundle: incoming light of the image estimate, line (default: at each "
-                                       "visible point, from the map's lines near it) or patch (the patch's average)");
-    app.add_option("--gather-radius", options.bundle.gatherRadius,
-                   "bundle: --gather line: radius in map pixels of the first estimate; it shrinks as n^(-1/6)");
-    app.add_option("--gather-every", options.bundle.gatherEvery,
-                   "bundle: --gather line: gather at the visible points in every K-th iteration only (0, default: "
-                   "K from the image and map sizes, 8 for the Cornell box at 256²)");
-    app.add_option("--gather-shrink", options.bundle.gatherShrink,
-                   "bundle: --gather line: the gather's correction enters with weight N/(N+n0) after N iterations");
-    app.add_option("--eye-samples", options.bundle.eyeSamplesPerPixel, "bundle: item-buffer samples per pixel");
-    app.add_option("--direct", direct, "bundle: direct light by shadow rays (shadow, default) or by the bundles "
-                                       "alone (bundle, the paper's pure method)");
-    app.add_option("--eye-direct-every", options.bundle.eyeDirectEvery,
-                   "bundle: --direct shadow: the eye's shadow rays run in every K-th iteration only");
-    app.add_option("--average-direct", options.bundle.averageDirect,
-                   "bundle: --direct shadow: diffuse patches send the average of their shadow-ray estimates (on, "
-                   "default) or only this iteration's (off)");
-    app.add_option("--scheme", scheme, "bundle: iteration scheme, normal (default), semi (diffuse scenes only) "
-                                       "or dstep; light: normal or dstep");
-    app.add_option("--walk-length", options.bundle.walkLength, "bundle, light: D of --scheme dstep (default 8)");
-    // Path tracer.
-    app.add_option("--max-depth", options.path.maxDepth, "path: maximum path length (0 = Russian roulette only)");
-    app.add_flag("--no-nee", noNee, "path: BSDF sampling only, no next-event estimation");
-    // Light tracers.
-    app.add_option("--chains", options.light.chains, "light, lighttrace: independent chains (0 = 64)");
+void ParameterFlags::add(CLI::App& app) {
+    m_app = &app;
+    // One flag per name: the run's, then each method's, in table order; a
+    // parameter several methods share (scheme, sequence) says so in its help.
+    std::vector<std::string> order;
+    std::map<std::string, std::pair<ParameterSpec, std::vector<std::string>>> specs;
+    for (const auto& row : runParameters()) {
+        order.push_back(row.spec.name);
+        specs[row.spec.name] = {row.spec, {}};
+    }
+    for (const Method& m : methods())
+        for (const ParameterSpec& spec : m.parameters) {
+            auto [it, fresh] = specs.try_emplace(spec.name, spec, std::vector<std::string>{});
+            if (fresh) order.push_back(spec.name);
+            it->second.second.push_back(m.name);
+        }
+    for (const std::string& name : order) {
+        const auto& [spec, owners] = specs.at(name);
+        std::string help;
+        for (const std::string& o : owners) help += (help.empty() ? "" : ", ") + o;
+        help += (help.empty() ? "" : ": ") + spec.doc;
+        if (!spec.choices.empty()) {
+            std::string list;
+            for (const std::string& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+            help += " (" + list + ")";
+        }
+        if (!spec.defaultText.empty() && owners.size() <= 1) help += " [default " + spec.defaultText + "]";
+        app.add_option("--" + name, m_text[name], help);
+    }
+    app.add_flag("-q,--quiet", quiet, "No progress or log lines on stderr");
+    app.add_option_function<std::string>(
+        "--help-method",
+        [](const std::string& name) {
+            try {
+                std::fputs(describeParameters(findMethod(name)).c_str(), stdout);
+            } catch (const ParameterError& e) {
+                throw InputError("--help-method: " + e.problem());
+            }
+            throw CLI::Success();
+        },
+        "List a method's parameters and their defaults, and exit");
 }
 
-void MethodFlags::resolve() {
-    if (settings.threads < 0) throw InputError("--threads: must be >= 0");
-    if (settings.burnIn < 0) throw InputError("--burn-in: must be >= 0");
-    if (options.bundle.mapResolution < 0 || options.bundle.mapResolution > 8192)
-        throw InputError("--map-resolution: must be in [0, 8192]");
-    if (options.bundle.eyeSamplesPerPixel < 1 || options.bundle.eyeSamplesPerPixel > 256)
-        throw InputError("--eye-samples: must be in [1, 256]");
-    if (options.bundle.eyeDirectEvery < 1 || options.bundle.eyeDirectEvery > 1000000)
-        throw InputError("--eye-direct-every: must be in [1, 1000000]");
-    if (options.path.maxDepth < 0) throw InputError("--max-depth: must be >= 0");
-    if (options.light.chains < 0) throw InputError("--chains: must be >= 0");
-    if (engine == "exact") options.bundle.engine = BundleOptions::Engine::Exact;
-    else if (engine == "painter") options.bundle.engine = BundleOptions::Engine::Painter;
-    else throw InputError("--engine: unknown engine \"" + engine + "\" (available: exact, painter)");
-    if (transfer == "two-way") options.bundle.twoWay = true;
-    else if (transfer == "one-way") options.bundle.twoWay = false;
-    else throw InputError("--transfer: unknown mode \"" + transfer + "\" (available: two-way, one-way)");
-    if (eye == "phong") options.bundle.eye = BundleOptions::EyeEstimate::Phong;
-    else if (eye == "per-patch") options.bundle.eye = BundleOptions::EyeEstimate::PerPatch;
-    else throw InputError("--eye: unknown estimate \"" + eye + "\" (available: phong, per-patch)");
-    if (gather == "line") options.bundle.gather = BundleOptions::Gather::Line;
-    else if (gather == "patch") options.bundle.gather = BundleOptions::Gather::Patch;
-    else throw InputError("--gather: unknown mode \"" + gather + "\" (available: line, patch)");
-    requireFinite("--gather-radius", options.bundle.gatherRadius, 0);
-    requireFinite("--gather-shrink", options.bundle.gatherShrink, 0);
-    if (options.bundle.gatherEvery < 0 || options.bundle.gatherEvery > 1000000)
-        throw InputError("--gather-every: must be in [0, 1000000]");
-    if (options.bundle.gatherRadius > 16) throw InputError("--gather-radius: must be in [0, 16]");
-    if (direct == "shadow") options.bundle.direct = BundleOptions::Direct::Shadow;
-    else if (direct == "bundle") options.bundle.direct = BundleOptions::Direct::Bundle;
-    else throw InputError("--direct: unknown mode \"" + direct + "\" (available: shadow, bundle)");
-    options.bundle.scheme = parseScheme(scheme);
-    if (options.bundle.walkLength < 1 || options.bundle.walkLength > 1000000)
-        throw InputError("--walk-length: must be in [1, 1000000]");
-    // The light method's chains have D-step iteration; semi-iteration would
-    // need its complete radiance, which a chain of single points never has.
-    const bool lightDStep = settings.method == "light" && options.bundle.scheme == BundleOptions::Scheme::DStep;
-    if (options.bundle.scheme != BundleOptions::Scheme::Normal && settings.method != "bundle" && !lightDStep)
-        throw InputError("--scheme: " + scheme + " is implemented for --method bundle" +
-                         (scheme == "dstep" ? std::string(" and light") : std::string()) + " only, not " +
-                         settings.method);
-    if (lightDStep) options.light.walkLength = options.bundle.walkLength;
-    options.path.nee = !noNee;
-    checkMethodOptions(settings, options);
+ParameterSet ParameterFlags::given() const {
+    ParameterSet set;
+    for (const auto& [name, text] : m_text)
+        if (m_app->count("--" + name) > 0) set.set(name, text, ParameterOrigin::commandLine());
+    return set;
+}
+
+RunParameters resolveRun(ParameterSet commandLine, bool quiet, const std::string& scene) {
+    RunParameters run;
+    run.parameters = std::move(commandLine);
+    ParameterSet fromScene = loadRenderParameters(scene);
+    // The budget is one choice: iterations or time on the command line
+    // replace the scene's as a whole.
+    if (run.parameters.has("iterations") || run.parameters.has("time")) {
+        fromScene.erase("iterations");
+        fromScene.erase("time");
+    }
+    run.parameters.addMissing(fromScene);
+    // The loader applies the scene's own patch count (LoadOptions).
+    run.parameters.markRead("patches");
+    run.settings = applyRunParameters(run.parameters);
+    run.settings.quiet = quiet;
+    checkParameters(findMethod(run.settings.method), run.parameters);
+    return run;
 }
 
 }  // namespace rb::cli

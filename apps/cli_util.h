@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <map>
 #include <string>
 
 namespace rb::cli {
@@ -19,27 +20,40 @@ struct SceneFlags {
     double maxEdge = 0;
     double maxEdgeFraction = -1;  ///< < 0: the method's default
     bool splitContacts = true;
+    const CLI::App* m_app = nullptr;  ///< for which flags were given
     void add(CLI::App& app);
     /// Validates the flags (InputError on bad values) and turns them into LoadOptions.
     LoadOptions loadOptions() const;
-    /// The same with what the ray-bundle method asks of the scene when `bundle`
-    /// (prepareBundleScene()) and the
-    /// scene as modelled otherwise.
-    LoadOptions loadOptionsFor(bool bundle) const;
+    /// The same with what `method` asks of the scene (Method::prepareScene);
+    /// an explicit --split-contacts wins.
+    LoadOptions loadOptionsFor(const Method& method) const;
 };
 
-/// Flags of the rendering methods and the run (seed, threads, burn-in),
-/// shared by `render` and `converge`.
-struct MethodFlags {
-    RenderSettings settings;
-    MethodOptions options;
-    std::string engine = "exact", transfer = "two-way", eye = "phong", gather = "line", direct = "shadow",
-                scheme = "normal";
-    bool noNee = false;
+/// The run's and every method's parameters as flags --NAME, made from the
+/// method table (transport/methods.h): a flag's help names the methods that
+/// take it. What the user gave becomes a ParameterSet of command-line origin;
+/// the method that runs checks it, and a flag no one reads is an error.
+class ParameterFlags {
+public:
     void add(CLI::App& app);
-    /// Validates the flags (InputError on bad values) and fills options.
-    void resolve();
+    /// The flags given on the command line, as text to be read by each spec.
+    ParameterSet given() const;
+    bool quiet = false;
+
+private:
+    const CLI::App* m_app = nullptr;
+    std::map<std::string, std::string> m_text;  ///< name -> the flag's text (stable addresses for CLI11)
 };
+
+/// The run's settings and the method's parameters for a scene: the command
+/// line over the scene file's render block (the command line wins; its
+/// iterations or time replace the scene's budget), every value checked
+/// before the scene loads.
+struct RunParameters {
+    RenderSettings settings;
+    ParameterSet parameters;
+};
+RunParameters resolveRun(ParameterSet commandLine, bool quiet, const std::string& scene);
 
 /// Fails before rendering, not after an hour of it: the path must end in
 /// `extension` and its folder must exist and be writable.

@@ -13,8 +13,9 @@ struct RenderCommand {
     int run();
     CLI::App* app;
     SceneFlags sceneFlags;
-    MethodFlags methodFlags;
-    int64_t spp = 0;
+    ParameterFlags parameterFlags;
+    int64_t spp = 0, writeEveryIterations = 0;
+    double writeEverySeconds = 0;
     std::string output, png;
     double exposure = 0;
 };
@@ -39,10 +40,10 @@ struct ConvergeCommand {
     int run();
     CLI::App* app;
     SceneFlags sceneFlags;
-    MethodFlags methodFlags;
+    ParameterFlags parameterFlags;
     std::string sequences = "pcg";
     std::string schemes;  ///< empty: --scheme alone
-    int64_t iterations = 1000;
+    static constexpr int64_t kDefaultIterations = 1000;
     int64_t referenceIterations = 0;
     std::string reference, prefix = "converge";
 };

@@ -23,7 +23,8 @@ namespace {
 // measured run, so it shares no direction with them. The item buffer and the
 // raster jitter keep settings.seed: the image estimate's fixed sub-pixel
 // samples are part of what is being converged to, not of the error.
-constexpr uint64_t kReferenceSequenceSeed = 0x9e3779b97f4a7c15ull;
+// (Below 2^62, the range of a parameter.)
+constexpr int64_t kReferenceSequenceSeed = 0x1e3779b97f4a7c15ll;
 
 std::vector<std::string> splitList(const std::string& list) {
     std::vector<std::string> items;
@@ -39,12 +40,11 @@ ConvergeCommand::ConvergeCommand(CLI::App& parent) {
                                             "randomization points (the paper's Figure 7) or iteration schemes, with "
                                             "--method bundle or light: writes PREFIX.csv and PREFIX.svg");
     sceneFlags.add(*app);
-    methodFlags.add(*app);
+    parameterFlags.add(*app);
     app->add_option("--sequences", sequences, "Comma-separated: pcg, rand, drand48, halton, hammersley, pin, "
                                               "sobol-owen, halton-cp");
     app->add_option("--schemes", schemes, "Comma-separated iteration schemes to compare (normal, semi, dstep): "
                                           "one curve per sequence and scheme, labelled SEQUENCE/SCHEME (dstep: SEQUENCE/dstep:D)");
-    app->add_option("--iterations", iterations, "Iterations per sequence");
     app->add_option("--reference", reference, "Reference EXR; default: a long pcg run (see --reference-iterations)");
     app->add_option("--reference-iterations", referenceIterations,
                     "Iterations of the reference run made without --reference (default 16 x --iterations)");
@@ -52,11 +52,19 @@ ConvergeCommand::ConvergeCommand(CLI::App& parent) {
 }
 
 int ConvergeCommand::run() {
-    RenderSettings& settings = methodFlags.settings;
-    methodFlags.resolve();
+    ParameterSet commandLine = parameterFlags.given();
+    if (commandLine.has("sequence")) throw InputError("--sequence: converge compares a list, give it as --sequences");
+    if (commandLine.has("time")) throw InputError("--time: converge runs a fixed number of iterations");
+    const ParameterSpec& iterationsSpec = specNamed(runParameters(), "iterations");
+    const int64_t iterations = commandLine.has("iterations")
+                                   ? std::get<int64_t>(*commandLine.read(iterationsSpec))
+                                   : kDefaultIterations;
+    commandLine.erase("iterations");
+    RunParameters run = resolveRun(std::move(commandLine), parameterFlags.quiet, sceneFlags.scene);
+    RenderSettings& settings = run.settings;
+    ParameterSet& parameters = run.parameters;
+    parameters.erase("iterations");  // the scene's budget, if any: converge sets its own
     const bool light = settings.method == "light";
-    if (!methodFlags.options.sequence.empty())
-        throw InputError("--sequence: converge compares a list, give it as --sequences");
     if (settings.method != "bundle" && !light)
         throw InputError("--method: converge takes bundle or light, not \"" + settings.method + "\"");
     if (iterations < 1) throw InputError("--iterations: must be >= 1");
@@ -64,41 +72,55 @@ int ConvergeCommand::run() {
     std::vector<std::string> names = splitList(sequences);
     if (names.empty()) throw InputError("--sequences: give at least one sequence");
     for (const std::string& n : names) makeSequence(n, 0);  // InputError naming the valid ones
-    if (!schemes.empty() && app->count("--scheme") > 0) throw InputError("--schemes: give --scheme or --schemes, not both");
-    std::vector<std::string> schemeNames = schemes.empty() ? std::vector<std::string>{methodFlags.scheme}
-                                                           : splitList(schemes);
+    if (!schemes.empty() && parameters.has("scheme")) throw InputError("--schemes: give --scheme or --schemes, not both");
+    const BundleOptions& bundleDefaults = BundleOptions{};
+    const std::string scheme = parameters.has("scheme")
+                                   ? std::get<std::string>(*parameters.read(specNamed(bundleParameters(), "scheme")))
+                                   : schemeName(bundleDefaults.scheme);
+    const int64_t walkLength = parameters.has("walk-length")
+                                   ? std::get<int64_t>(*parameters.read(specNamed(bundleParameters(), "walk-length")))
+                                   : bundleDefaults.walkLength;
+    std::vector<std::string> schemeNames = schemes.empty() ? std::vector<std::string>{scheme} : splitList(schemes);
     if (schemeNames.empty()) throw InputError("--schemes: give at least one scheme");
-    for (const std::string& scheme : schemeNames)
-        if (light && scheme == "semi")
+    for (const std::string& s : schemeNames) {
+        if (light && s == "semi")
             throw InputError("--schemes: semi-iteration is implemented for --method bundle only (it needs the "
                              "complete radiance, which the light method's chain of points never has)");
-    // One series per (sequence, scheme); the label alone names it in the CSV and the plot.
-    struct Series {
-        std::string sequence;
-        BundleOptions::Scheme scheme;
-    };
-    std::map<std::string, Series> series;
+        try {
+            parseScheme(s);
+        } catch (const ParameterError& e) {
+            throw InputError("--schemes: " + e.problem());
+        }
+    }
+    // One series per (sequence, scheme); the label alone names it in the CSV
+    // and the plot, and the series' parameters are the run's plus these two.
+    std::map<std::string, ParameterSet> series;
     std::vector<std::string> labels;
     for (const std::string& sequence : names)
-        for (const std::string& scheme : schemeNames) {
+        for (const std::string& s : schemeNames) {
             std::string label = sequence;
-            if (schemeNames.size() > 1) label += "/" + scheme;
-            if (schemeNames.size() > 1 && scheme == "dstep")
-                label += ":" + std::to_string(methodFlags.options.bundle.walkLength);
-            if (series.emplace(label, Series{sequence, parseScheme(scheme)}).second) labels.push_back(label);
+            if (schemeNames.size() > 1) label += "/" + s;
+            if (schemeNames.size() > 1 && s == "dstep") label += ":" + std::to_string(walkLength);
+            ParameterSet p = parameters;
+            p.set("sequence", sequence, ParameterOrigin::commandLine());
+            p.set("scheme", s, ParameterOrigin::commandLine());
+            if (series.emplace(label, std::move(p)).second) labels.push_back(label);
         }
     checkOutputPath("--output", prefix + ".csv", ".csv");
 
     std::optional<tbb::global_control> threadLimit;
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
-    const LoadOptions loadOptions = sceneFlags.loadOptionsFor(!light);
-    auto scene = loadScene(sceneFlags.scene, loadOptions);
-    for (const auto& [label, s] : series)
-        if (s.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(*scene);  // before the reference run
-    // The reference is a long normal-iteration run whatever the schemes compared.
-    BundleOptions bundle = methodFlags.options.bundle;
-    bundle.scheme = BundleOptions::Scheme::Normal;
+    const Method& method = findMethod(settings.method);
+    auto scene = loadScene(sceneFlags.scene, sceneFlags.loadOptionsFor(method));
+    for (const std::string& s : schemeNames)
+        if (s == "semi") {  // before the reference run
+            try {
+                requireDiffuseForSemi(*scene);
+            } catch (const ParameterError& e) {
+                throw InputError("--schemes: " + e.problem());
+            }
+        }
 
     Film ref;
     if (!reference.empty()) {
@@ -110,13 +132,16 @@ int ConvergeCommand::run() {
         if (!settings.quiet)
             std::fprintf(stderr, "raybundle: reference: %lld %s iterations\n", (long long)refSettings.iterations,
                          light ? "light (independent Rng chains)" : "pcg");
-        // light: the usual independent chains (Rng streams 0..63, none of them the
+        // A long normal-iteration run whatever the schemes compared. light:
+        // the usual independent chains (Rng streams 0..63, none of them the
         // pcg sequence's), which also run in parallel.
-        LightOptions referenceLight = methodFlags.options.light;
-        referenceLight.walkLength = 1;
-        auto integrator = light ? makeSingleRayIntegrator(*scene, refSettings, referenceLight)
-                                : makeBundleIntegrator(*scene, refSettings, bundle,
-                                                       makeSequence("pcg", kReferenceSequenceSeed));
+        ParameterSet p = parameters;
+        p.set("scheme", std::string("normal"), ParameterOrigin::commandLine());
+        if (!light) {
+            p.set("sequence", std::string("pcg"), ParameterOrigin::commandLine());
+            p.set("sequence-seed", kReferenceSequenceSeed, ParameterOrigin::commandLine());
+        }
+        auto integrator = createIntegrator(*scene, refSettings, p);
         RenderStats stats = runProgressive(*integrator, refSettings);
         ref = integrator->image();
         writeExr(prefix + "-reference.exr", ref);
@@ -128,15 +153,7 @@ int ConvergeCommand::run() {
     ConvergenceOptions copt;
     copt.quiet = settings.quiet;
     ConvergenceResult result = runConvergence(labels, iterations, ref, [&](const std::string& label) {
-        const Series& s = series.at(label);
-        if (light) {
-            LightOptions options = methodFlags.options.light;
-            options.walkLength = s.scheme == BundleOptions::Scheme::DStep ? methodFlags.options.bundle.walkLength : 1;
-            return makeSingleRayIntegrator(*scene, settings, options, makeSequence(s.sequence, settings.seed));
-        }
-        BundleOptions options = methodFlags.options.bundle;
-        options.scheme = s.scheme;
-        return makeBundleIntegrator(*scene, settings, options, makeSequence(s.sequence, settings.seed));
+        return createIntegrator(*scene, settings, series.at(label));
     }, copt);
     writeConvergenceCsv(prefix + ".csv", result);
     writeConvergenceSvg(prefix + ".svg", result, "Relative L1 error vs iterations: " + sceneFlags.scene);

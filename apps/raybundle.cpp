@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
+    } catch (const CLI::Success& e) {  // --help-method
+        return app.exit(e);
+    } catch (const rb::InputError& e) {  // a flag's callback, e.g. --help-method with an unknown method
+        std::fprintf(stderr, "raybundle: %s\n", e.what());
+        return rb::kInputErrorExitCode;
     } catch (const CLI::ParseError& e) {
         // Every user mistake exits with 2, CLI11's own codes included.
         app.exit(e);

@@ -13,44 +13,37 @@
 
 namespace rb::cli {
 
-namespace {
-int64_t defaultIterations(const std::string& method) {
-    if (method == "path") return 64;
-    if (method == "bundle") return 500;
-    return 200;
-}
-}  // namespace
-
 RenderCommand::RenderCommand(CLI::App& parent) {
     app = parent.add_subcommand("render", "Render a scene to EXR (and PNG)");
     sceneFlags.add(*app);
-    methodFlags.add(*app);
-    RenderSettings& settings = methodFlags.settings;
-    app->add_option("--iterations", settings.iterations, "Iterations to run (samples per pixel for path)");
+    parameterFlags.add(*app);
     app->add_option("--spp", spp, "Samples per pixel; the same as --iterations");
-    app->add_option("--time", settings.timeSeconds, "Stop after this many seconds");
-    app->add_option("--write-every", settings.writeEveryIterations, "Also write the image every K iterations");
-    app->add_option("--write-every-seconds", settings.writeEverySeconds, "Also write the image every S seconds");
+    app->add_option("--write-every", writeEveryIterations, "Also write the image every K iterations");
+    app->add_option("--write-every-seconds", writeEverySeconds, "Also write the image every S seconds");
     app->add_option("-o,--output", output, "Output EXR (linear); default <scene>-<method>.exr");
     app->add_option("--png", png, "Also write an sRGB PNG");
     app->add_option("--exposure", exposure, "PNG exposure in stops");
 }
 
 int RenderCommand::run() {
-    RenderSettings& settings = methodFlags.settings;
     // Validate every flag before loading anything.
-    requireFinite("--time", settings.timeSeconds, 0);
     requireFinite("--exposure", exposure, -64);
-    requireFinite("--write-every-seconds", settings.writeEverySeconds, 0);
-    if (settings.iterations < 0) throw InputError("--iterations: must be >= 0");
+    requireFinite("--write-every-seconds", writeEverySeconds, 0);
+    if (writeEveryIterations < 0) throw InputError("--write-every: must be >= 0");
     if (spp < 0) throw InputError("--spp: must be >= 0");
+    ParameterSet commandLine = parameterFlags.given();
     if (spp > 0) {
-        if (settings.iterations > 0 && settings.iterations != spp)
+        const ParameterSpec& iterations = specNamed(runParameters(), "iterations");
+        if (commandLine.has("iterations") && std::get<int64_t>(*commandLine.read(iterations)) != spp)
             throw InputError("--spp and --iterations disagree; give one");
-        settings.iterations = spp;
+        commandLine.set("iterations", spp, ParameterOrigin::commandLine());
     }
-    methodFlags.resolve();
-    if (settings.iterations == 0 && settings.timeSeconds == 0) settings.iterations = defaultIterations(settings.method);
+    RunParameters run = resolveRun(std::move(commandLine), parameterFlags.quiet, sceneFlags.scene);
+    RenderSettings& settings = run.settings;
+    settings.writeEveryIterations = writeEveryIterations;
+    settings.writeEverySeconds = writeEverySeconds;
+    const Method& method = findMethod(settings.method);
+    if (settings.iterations == 0 && settings.timeSeconds == 0) settings.iterations = method.defaultIterations;
 
     std::string sceneName = std::filesystem::path(sceneFlags.scene.substr(0, sceneFlags.scene.find(':'))).stem().string();
     if (output.empty()) output = sceneName + "-" + settings.method + ".exr";
@@ -61,9 +54,8 @@ int RenderCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
-    const LoadOptions loadOptions = sceneFlags.loadOptionsFor(settings.method == "bundle");
-    auto scene = loadScene(sceneFlags.scene, loadOptions);
-    auto integrator = createIntegrator(*scene, settings, methodFlags.options);
+    auto scene = loadScene(sceneFlags.scene, sceneFlags.loadOptionsFor(method));
+    auto integrator = createIntegrator(*scene, settings, run.parameters);
     if (!settings.quiet) {
         std::fprintf(stderr, "raybundle: %s: %zu patches, %dx%d\n", sceneFlags.scene.c_str(), scene->patches().size(),
                      scene->camera().width(), scene->camera().height());

@@ -207,6 +207,56 @@ TEST_F(CliTest, ConvergeRunsTheLightMethodFromSequences) {
                      {"--schemes", "bundle"});
 }
 
+// The scene's render block is one more origin of parameters: it sets the
+// method and its options, the command line wins where both give a value, and
+// a key no one takes is an error at its line.
+TEST_F(CliTest, SceneRenderBlockFeedsTheParametersAndTheCommandLineWins) {
+    const std::string scene = write("r.json", R"({
+  "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "vfov": 40, "resolution": [8, 8]},
+  "materials": [{"name": "m", "type": "lambert", "reflectance": 0.5, "emission": 1}],
+  "objects": [{"type": "quad", "material": "m"}],
+  "render": {"method": "path", "iterations": 3, "max-depth": 2}
+})");
+    const std::string out = " -o " + (dir / "r.exr").string();
+    RunResult r = runCli("render " + scene + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("method=path iterations=3"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("maxDepth=2"), std::string::npos) << r.err;
+    r = runCli("render " + scene + " --max-depth 5 --spp 2" + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("method=path iterations=2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("maxDepth=5"), std::string::npos) << r.err;
+    fs::remove(dir / "r.exr");
+    // Under --method bundle the scene's max-depth is nobody's: an error at its line.
+    expectInputError("render " + scene + " --method bundle" + out, {"r.json:5:", "render.max-depth", "path"});
+    const std::string typo = write("t.json", R"({
+  "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "vfov": 40, "resolution": [8, 8]},
+  "materials": [{"name": "m", "type": "lambert", "reflectance": 0.5, "emission": 1}],
+  "objects": [{"type": "quad", "material": "m"}],
+  "render": {"gather-radius": 99}
+})");
+    expectInputError("render " + typo + out, {"t.json:5:", "render.gather-radius", "16"});
+}
+
+TEST_F(CliTest, AFlagOfAnotherMethodIsAnErrorThatNamesItsMethod) {
+    const std::string out = " -q -o " + (dir / "a.exr").string();
+    expectInputError("render furnace --resolution 8x8 --max-depth 3" + out, {"--max-depth", "bundle", "path"});
+    expectInputError("render furnace --resolution 8x8 --method path --gather-radius 1" + out,
+                     {"--gather-radius", "bundle"});
+    expectInputError("render --help-method raytrace", {"--help-method", "raytrace", "lighttrace"});
+}
+
+TEST_F(CliTest, HelpMethodListsTheParametersOfTheMethodTable) {
+    const fs::path listing = dir / "help.txt";
+    const int status = std::system((std::string(RB_CLI_PATH) + " render --help-method bundle > " + listing.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    std::ifstream in(listing);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* line : {"--gather-radius VALUE (default 0.5)", "--engine exact|painter (default exact)",
+                             "--average-direct on|off (default on)", "--sequence ", "(default strata)"})
+        EXPECT_NE(text.find(line), std::string::npos) << line << " in\n" << text;
+}
+
 TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {
     std::string csv = write("t.csv", "method,seconds,rel_l1\na,1,0.5\na,10,0.1\nb,1,0.4\nb,10,0.2\n");
     expectInputError("plot " + csv + " --x seconds --y l1 --group method -o " + (dir / "p.svg").string(),

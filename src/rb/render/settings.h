@@ -1,6 +1,8 @@
 #pragma once
 // Settings shared by every method, filled from the CLI or from tests.
 
+#include "rb/core/option_table.h"
+
 #include <cstdint>
 #include <string>
 
@@ -24,5 +26,22 @@ struct RenderSettings {
 
     std::string describe() const;
 };
+
+/// The run's parameters, the same for every method (CLI --NAME, the scene's
+/// render block, keywords). The method's name is checked by the method table
+/// (transport/methods.h).
+inline const OptionTable<RenderSettings>& runParameters() {
+    using O = RenderSettings;
+    static const OptionTable<O> table = {
+        textOption<O>("method", &O::method, "rendering method (raybundle render --help-method NAME lists its parameters)"),
+        numberOption<O>("iterations", &O::iterations, 0, 0x1p62,
+                        "iterations to run (samples per pixel for path; 0 = the method's default)"),
+        numberOption<O>("time", &O::timeSeconds, 0, 1e9, "stop after this many seconds"),
+        numberOption<O>("seed", &O::seed, 0, 0x1p62, "random seed; the same seed and thread count give the same image"),
+        numberOption<O>("threads", &O::threads, 0, 4096, "worker threads (0 = all cores)"),
+        numberOption<O>("burn-in", &O::burnIn, 0, 0x1p62, "discard the first K iterations (stochastic iteration)"),
+    };
+    return table;
+}
 
 }  // namespace rb

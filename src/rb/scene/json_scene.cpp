@@ -354,7 +354,8 @@ SceneRenderHints parseRender(JsonObject o) {
     h.patches = int(o.integer("patches", 0, 0, int64_t(1) << 30));
     if (o.has("seed")) h.seed = uint64_t(o.integer("seed", std::nullopt, 0, int64_t(1) << 53));
     else o.get("seed");
-    o.finish();
+    // The other keys are the methods' parameters, checked by the method that
+    // renders (parseRenderParameters).
     return h;
 }
 
@@ -388,6 +389,24 @@ SceneDesc parseJsonScene(const std::string& path, const std::string& text) {
     if (root.get("render")) d.render = parseRender(root.object("render"));
     root.finish();
     return d;
+}
+
+ParameterSet parseRenderParameters(const std::string& path, const std::string& text) {
+    const JsonDoc doc(path, text);
+    ParameterSet set;
+    if (!doc.root().is_object() || !doc.root().contains("render")) return set;
+    const nlohmann::json& render = doc.root()["render"];
+    if (!render.is_object()) doc.fail("/render", "expected an object, got " + describeJson(render));
+    for (const auto& [key, v] : render.items()) {
+        const std::string ptr = "/render" + JsonPositions::escape(key);
+        const ParameterOrigin origin = ParameterOrigin::sceneFile(doc.loc(ptr));
+        if (v.is_boolean()) set.set(key, v.get<bool>(), origin);
+        else if (v.is_number_integer()) set.set(key, v.get<int64_t>(), origin);
+        else if (v.is_number()) set.set(key, v.get<double>(), origin);
+        else if (v.is_string()) set.set(key, v.get<std::string>(), origin);
+        else doc.fail(ptr, "expected a number, a string or true/false, got " + describeJson(v));
+    }
+    return set;
 }
 
 CameraDesc parseCameraFile(const std::string& path, const std::string& text) {

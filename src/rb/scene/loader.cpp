@@ -102,4 +102,11 @@ std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOption
                                               builtinList() + ")");
 }
 
+ParameterSet loadRenderParameters(const std::string& nameOrPath) {
+    if (lowerExtension(nameOrPath) != ".json") return {};
+    std::optional<std::string> text = readWholeFile(nameOrPath);
+    if (!text) return {};  // loadScene names the problem
+    return parseRenderParameters(nameOrPath, *text);
+}
+
 }  // namespace rb

@@ -4,6 +4,7 @@
 // "furnace:albedo=0.5,emission=0.5"), a JSON scene file (.json) or a plain
 // OBJ+MTL file (.obj). Errors are InputError with file, line and field.
 
+#include "rb/core/parameters.h"
 #include "rb/scene/scene.h"
 
 #include <memory>
@@ -35,6 +36,10 @@ struct LoadOptions {
 };
 
 std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options = {});
+
+/// The render block of a JSON scene file as parameters (parseRenderParameters);
+/// empty for every other scene. Reads the file, so call it before loadScene.
+ParameterSet loadRenderParameters(const std::string& nameOrPath);
 
 /// Names accepted by loadScene() without a file.
 std::vector<std::string> builtinSceneNames();

@@ -2,52 +2,174 @@
 
 #include "rb/core/error.h"
 #include "rb/sampling/sequences.h"
+#include "rb/transport/bundle/bundle.h"
+#include "rb/transport/light/light.h"
+#include "rb/transport/path_tracer/path_tracer.h"
+
+#include <algorithm>
 
 namespace rb {
 
 namespace {
-struct MethodEntry {
-    const char* name;
-    std::unique_ptr<Integrator> (*create)(const Scene&, const RenderSettings&, const MethodOptions&);
-};
 
-const MethodEntry kMethods[] = {
-    {"bundle", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
-         return makeBundleIntegrator(s, r, o.bundle, o.sequence.empty() ? nullptr : makeSequence(o.sequence, r.seed));
-     }},
-    {"path", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
-         return makePathTracer(s, r, o.path);
-     }},
-    {"light", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
-         return makeSingleRayIntegrator(s, r, o.light, o.sequence.empty() ? nullptr : makeSequence(o.sequence, r.seed));
-     }},
-    {"lighttrace", [](const Scene& s, const RenderSettings& r, const MethodOptions& o) {
-         return makeLightTracer(s, r, o.light);
-     }},
-};
+std::string joined(const std::vector<std::string>& items) {
+    std::string out;
+    for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
+    return out;
+}
+
+/// The randomization points of bundle (its global directions) and light
+/// (then one chain, the paper's single walk), for the sequence experiment.
+ParameterSpec sequenceSpec(const std::string& defaultText) {
+    return {"sequence", ParameterType::String, 0, 0, sequenceNames(), defaultText,
+            "source of randomization points (SK98 §6.1; docs/experiments.md)"};
+}
+
+/// Its seed, apart from the run's: a reference run draws other points with
+/// the same image samples (`converge`).
+const ParameterSpec kSequenceSeed{"sequence-seed", ParameterType::Int, 0, 0x1p62, {}, "the run's seed",
+                                  "seed of the sequence's points alone"};
+
+std::unique_ptr<PointSequence> sequenceFrom(const ParameterSet& p, const RenderSettings& r) {
+    std::optional<ParameterValue> name = p.read(sequenceSpec("")), seed = p.read(kSequenceSeed);
+    if (seed && !name) p.fail("sequence-seed", "needs a sequence");
+    return name ? makeSequence(std::get<std::string>(*name), seed ? uint64_t(std::get<int64_t>(*seed)) : r.seed)
+                : nullptr;
+}
+
+void asModelled(LoadOptions& o, bool) { o.splitContacts = false; }
+
+/// The light method's iteration schemes: the bundle's rows for the scheme and
+/// D (bundleParameters()), of which a chain of single points takes normal and
+/// dstep: semi-iteration needs the complete radiance, which it never has.
+int lightWalkLength(const ParameterSet& p) {
+    BundleOptions scheme;
+    for (const auto& row : bundleParameters())
+        if (row.spec.name == "scheme" || row.spec.name == "walk-length")
+            if (std::optional<ParameterValue> v = p.read(row.spec)) row.assign(scheme, *v);
+    if (scheme.scheme == BundleOptions::Scheme::Semi)
+        p.fail("scheme", "semi-iteration is implemented for the bundle method only (a chain of single points "
+                         "never has the complete radiance it needs)");
+    return scheme.scheme == BundleOptions::Scheme::DStep ? scheme.walkLength : 1;
+}
+
+std::vector<Method> makeMethods() {
+    std::vector<Method> out;
+    {
+        Method m{"bundle", "global ray-bundles (SK98 §5), the main method", 500, specsOf(bundleParameters()),
+                 [](LoadOptions& o, bool edgeFractionGiven) { prepareBundleScene(o, edgeFractionGiven); }, nullptr};
+        m.parameters.push_back(sequenceSpec("strata"));
+        m.parameters.push_back(kSequenceSeed);
+        m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {
+            return makeBundleIntegrator(s, r, readOptions(bundleParameters(), p), sequenceFrom(p, r));
+        };
+        out.push_back(std::move(m));
+    }
+    {
+        Method m{"path", "unbiased path tracer with next-event estimation and MIS, the reference", 64,
+                 specsOf(pathTracerParameters()), asModelled, nullptr};
+        m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {
+            return makePathTracer(s, r, readOptions(pathTracerParameters(), p));
+        };
+        out.push_back(std::move(m));
+    }
+    {
+        Method m{"light", "a single ray per iteration (SK98 §4): light tracing with Russian roulette", 200,
+                 specsOf(lightParameters()), asModelled, nullptr};
+        for (const auto& row : bundleParameters())
+            if (row.spec.name == "scheme" || row.spec.name == "walk-length") m.parameters.push_back(row.spec);
+        m.parameters.push_back(sequenceSpec("pcg"));
+        m.parameters.push_back(kSequenceSeed);
+        m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {
+            LightOptions o = readOptions(lightParameters(), p);
+            o.walkLength = lightWalkLength(p);
+            return makeSingleRayIntegrator(s, r, o, sequenceFrom(p, r));
+        };
+        out.push_back(std::move(m));
+    }
+    {
+        Method m{"lighttrace", "classic light tracing, independent paths with Russian roulette", 200,
+                 specsOf(lightParameters()), asModelled, nullptr};
+        m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {
+            return makeLightTracer(s, r, readOptions(lightParameters(), p));
+        };
+        out.push_back(std::move(m));
+    }
+    return out;
+}
+
 }  // namespace
+
+const std::vector<Method>& methods() {
+    static const std::vector<Method> table = makeMethods();
+    return table;
+}
 
 std::vector<std::string> methodNames() {
     std::vector<std::string> names;
-    for (const MethodEntry& m : kMethods) names.emplace_back(m.name);
+    for (const Method& m : methods()) names.push_back(m.name);
     return names;
 }
 
-void checkMethodOptions(const RenderSettings& settings, const MethodOptions& options) {
-    if (options.sequence.empty()) return;
-    if (settings.method != "bundle" && settings.method != "light")
-        throw InputError("--sequence: only --method bundle and light draw from a sequence, not " + settings.method);
-    makeSequence(options.sequence, 0);  // InputError naming the valid ones
+const Method& findMethod(const std::string& name) {
+    for (const Method& m : methods())
+        if (m.name == name) return m;
+    throw ParameterError("method", "unknown method \"" + name + "\" (available: " + joined(methodNames()) + ")");
+}
+
+RenderSettings applyRunParameters(const ParameterSet& parameters, RenderSettings settings) {
+    settings = readOptions(runParameters(), parameters, settings);
+    try {
+        findMethod(settings.method);
+    } catch (const ParameterError& e) {
+        parameters.rethrow(e);
+    }
+    return settings;
+}
+
+namespace {
+void reportUnused(const Method& method, const ParameterSet& parameters) {
+    parameters.reportUnused([&](const std::string& name) {
+        std::vector<std::string> owners;
+        for (const Method& m : methods())
+            for (const ParameterSpec& s : m.parameters)
+                if (s.name == name) owners.push_back(m.name);
+        if (owners.empty()) return std::string("unknown parameter (neither the run's nor any method's)");
+        return "not a parameter of method " + method.name + " (it is one of " + joined(owners) + ")";
+    });
+}
+}  // namespace
+
+void checkParameters(const Method& method, const ParameterSet& parameters) {
+    for (const auto& row : runParameters()) parameters.read(row.spec);
+    for (const ParameterSpec& spec : method.parameters) parameters.read(spec);
+    reportUnused(method, parameters);
 }
 
 std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSettings& settings,
-                                             const MethodOptions& options) {
-    checkMethodOptions(settings, options);
-    for (const MethodEntry& m : kMethods)
-        if (settings.method == m.name) return m.create(scene, settings, options);
-    std::string list;
-    for (const std::string& n : methodNames()) list += (list.empty() ? "" : ", ") + n;
-    throw InputError("--method: unknown method \"" + settings.method + "\" (available: " + list + ")");
+                                             const ParameterSet& parameters) {
+    const Method& method = findMethod(settings.method);
+    for (const auto& row : runParameters()) parameters.read(row.spec);
+    std::unique_ptr<Integrator> integrator;
+    try {
+        integrator = method.create(scene, settings, parameters);
+    } catch (const ParameterError& e) {
+        parameters.rethrow(e);
+    }
+    reportUnused(method, parameters);
+    return integrator;
+}
+
+std::string describeParameters(const Method& method) {
+    std::string out = method.name + ": " + method.doc + "\n";
+    for (const ParameterSpec& s : method.parameters) {
+        std::string value = s.choices.empty() ? (s.type == ParameterType::Bool ? "on|off" : "VALUE") : "";
+        if (!s.choices.empty()) value = s.choices.front();
+        for (size_t i = 1; i < s.choices.size(); ++i) value += "|" + s.choices[i];
+        out += "  --" + s.name + " " + value + " (default " + (s.defaultText.empty() ? "none" : s.defaultText) +
+               "): " + s.doc + "\n";
+    }
+    return out;
 }
 
 }  // namespace rb

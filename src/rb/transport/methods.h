@@ -1,40 +1,63 @@
 #pragma once
-// The name table of rendering methods: one place maps a --method
-// name to its integrator, and an unknown name lists every valid one.
+// The method table: every rendering method declares here its parameters,
+// its default iteration count, what it asks of the scene and how it builds
+// itself. The CLI makes its flags and `--help-method` from this table, and
+// every way of naming parameters (flags, the scene's render block, Python
+// keywords) goes through the same checks (docs/architecture.md).
 
+#include "rb/core/parameters.h"
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
+#include "rb/scene/loader.h"
 #include "rb/scene/scene.h"
-#include "rb/transport/bundle/bundle.h"
-#include "rb/transport/light/light.h"
-#include "rb/transport/path_tracer/path_tracer.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace rb {
 
-/// Per-method options; only the selected method's struct is read.
-struct MethodOptions {
-    PathTracerOptions path;
-    BundleOptions bundle;
-    LightOptions light;
-    /// The source of randomization points (sequences.h) for bundle (its global
-    /// directions) and light (then one chain, the paper's single walk); empty:
-    /// each method's default (pcg directions; 64 independent chains).
-    std::string sequence;
+struct Method {
+    std::string name;
+    std::string doc;  ///< one line
+    /// Iterations when neither iterations nor time is given.
+    int64_t defaultIterations = 0;
+    /// Its parameters, besides the run's (runParameters()).
+    std::vector<ParameterSpec> parameters;
+    /// What the method asks of the scene on top of the user's load options
+    /// (the bundle method: prepareBundleScene); `edgeFractionGiven` says the
+    /// user set maxEdgeFraction. Point-sampling methods see the scene as
+    /// modelled.
+    std::function<void(LoadOptions&, bool edgeFractionGiven)> prepareScene;
+    /// Builds the integrator from `parameters` (each read through its spec;
+    /// InputError at the value's origin).
+    std::function<std::unique_ptr<Integrator>(const Scene&, const RenderSettings&, const ParameterSet&)> create;
 };
 
-/// "bundle" (the default), "path", "light", "lighttrace".
+/// Every method, "bundle" (the default) first.
+const std::vector<Method>& methods();
 std::vector<std::string> methodNames();
+/// The method called `name`; InputError listing the valid ones otherwise.
+const Method& findMethod(const std::string& name);
 
-/// InputError for options the method does not take (a --sequence for path or
-/// lighttrace) or an unknown sequence; createIntegrator() calls it too.
-void checkMethodOptions(const RenderSettings& settings, const MethodOptions& options);
+/// The run's settings from `parameters` (runParameters(), checked), over
+/// `settings`' values for the ones it does not have.
+RenderSettings applyRunParameters(const ParameterSet& parameters, RenderSettings settings = {});
 
-/// Throws InputError for an unknown settings.method.
+/// Reads every parameter of the run and of `method` (each checked by its
+/// spec) and fails on the first one neither takes, naming the methods it
+/// belongs to: what can be checked before the scene loads.
+void checkParameters(const Method& method, const ParameterSet& parameters);
+
+/// findMethod(settings.method).create(...), then every parameter that neither
+/// the run nor the method read is an InputError at its origin that names the
+/// methods it belongs to.
 std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSettings& settings,
-                                             const MethodOptions& options);
+                                             const ParameterSet& parameters);
+
+/// One line per parameter of `method`: "--name <default>: doc" (the CLI's
+/// `--help-method`).
+std::string describeParameters(const Method& method);
 
 }  // namespace rb

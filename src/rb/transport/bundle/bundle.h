@@ -7,6 +7,7 @@
 // from small emitters is computed by shadow rays instead (direct_light.h), and
 // the bundles carry only the rest.
 
+#include "rb/core/option_table.h"
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
 #include "rb/sampling/sequence.h"
@@ -95,6 +96,47 @@ struct BundleOptions {
 
     std::string describe() const;
 };
+
+/// The method's parameters, one row per option above that a user may set
+/// (CLI flag --NAME, the scene's render block, Python keywords). A new option
+/// is a member above and a row here.
+inline const OptionTable<BundleOptions>& bundleParameters() {
+    using O = BundleOptions;
+    static const OptionTable<O> table = {
+        choiceOption<O>("engine", &O::engine, {{"exact", O::Engine::Exact}, {"painter", O::Engine::Painter}},
+                        "visibility engine: exact fragment lists or the paper's painter's id buffer"),
+        choiceOption<O>("transfer", &O::twoWay, {{"two-way", true}, {"one-way", false}},
+                        "transfer along +d and -d at once (w = 2π) or along +d only (w = 4π)"),
+        numberOption<O>("map-resolution", &O::mapResolution, 0, 8192,
+                        "visibility map N x N (0 = from the patch count)"),
+        choiceOption<O>("eye", &O::eye, {{"phong", O::EyeEstimate::Phong}, {"per-patch", O::EyeEstimate::PerPatch}},
+                        "image estimate: per pixel (phong) or one radiance per patch"),
+        choiceOption<O>("gather", &O::gather, {{"line", O::Gather::Line}, {"patch", O::Gather::Patch}},
+                        "incoming light of the image estimate: at each visible point from the map's lines near it "
+                        "(line), or the patch's average (patch)"),
+        numberOption<O>("gather-radius", &O::gatherRadius, 0, 16,
+                        "line gather: radius in map pixels of the first estimate; it shrinks as n^(-1/6)"),
+        numberOption<O>("gather-every", &O::gatherEvery, 0, 1000000,
+                        "line gather: at the visible points in every K-th iteration only (0: K from the image and "
+                        "map sizes, 8 for the Cornell box at 256²)"),
+        numberOption<O>("gather-shrink", &O::gatherShrink, 0, 1e9,
+                        "line gather: its correction enters with weight N/(N+n0) after N iterations"),
+        numberOption<O>("eye-samples", &O::eyeSamplesPerPixel, 1, 256, "item-buffer samples per pixel"),
+        choiceOption<O>("direct", &O::direct, {{"shadow", O::Direct::Shadow}, {"bundle", O::Direct::Bundle}},
+                        "direct light by shadow rays (shadow) or by the bundles alone (bundle, the paper's pure "
+                        "method)"),
+        numberOption<O>("eye-direct-every", &O::eyeDirectEvery, 1, 1000000,
+                        "direct shadow: the eye's shadow rays run in every K-th iteration only"),
+        switchOption<O>("average-direct", &O::averageDirect,
+                        "direct shadow: diffuse patches send the average of their shadow-ray estimates (on) or "
+                        "only this iteration's (off)"),
+        choiceOption<O>("scheme", &O::scheme,
+                        {{"normal", O::Scheme::Normal}, {"semi", O::Scheme::Semi}, {"dstep", O::Scheme::DStep}},
+                        "iteration scheme: normal, semi (diffuse scenes only) or dstep"),
+        numberOption<O>("walk-length", &O::walkLength, 1, 1000000, "D of --scheme dstep"),
+    };
+    return table;
+}
 
 /// "normal", "semi" or "dstep"; InputError naming the valid ones otherwise.
 BundleOptions::Scheme parseScheme(const std::string& name);

@@ -1,7 +1,7 @@
 #include "rb/transport/bundle/bundle_iteration.h"
 
 #include "rb/core/check.h"
-#include "rb/core/error.h"
+#include "rb/core/parameters.h"
 #include "rb/sampling/sequences.h"
 #include "rb/sampling/warp.h"
 #include "rb/transport/bundle/reflection.h"
@@ -69,7 +69,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     }
     if (options.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(scene);
     if (options.scheme == BundleOptions::Scheme::DStep && options.walkLength < 1)
-        throw InputError("--walk-length: D-step iteration needs D >= 1, got " + std::to_string(options.walkLength));
+        throw ParameterError("walk-length", "D-step iteration needs D >= 1, got " + std::to_string(options.walkLength));
     const size_t n = m_geometry.size();
     if (options.scheme == BundleOptions::Scheme::Semi) m_average.resize(n);
     m_L.resize(n);

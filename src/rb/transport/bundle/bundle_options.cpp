@@ -1,6 +1,6 @@
 #include "rb/transport/bundle/bundle.h"
 
-#include "rb/core/error.h"
+#include "rb/core/parameters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,7 +33,7 @@ BundleOptions::Scheme parseScheme(const std::string& name) {
     if (name == "normal") return BundleOptions::Scheme::Normal;
     if (name == "semi") return BundleOptions::Scheme::Semi;
     if (name == "dstep") return BundleOptions::Scheme::DStep;
-    throw InputError("--scheme: unknown scheme \"" + name + "\" (available: normal, semi, dstep)");
+    throw ParameterError("scheme", "unknown scheme \"" + name + "\" (available: normal, semi, dstep)");
 }
 
 std::string schemeName(BundleOptions::Scheme scheme) {

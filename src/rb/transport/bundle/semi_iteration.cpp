@@ -1,7 +1,7 @@
 #include "rb/transport/bundle/semi_iteration.h"
 
 #include "rb/core/check.h"
-#include "rb/core/error.h"
+#include "rb/core/parameters.h"
 #include "rb/transport/bundle/visibility_engine.h"
 
 #include <tbb/parallel_for.h>
@@ -17,9 +17,9 @@ bool allDiffuse(const PatchGeometry& geometry) {
 void requireDiffuseForSemi(const Scene& scene) {
     for (const Material& m : scene.materials())
         if (!m.bsdf->isDiffuse())
-            throw InputError("--scheme: semi-iteration needs a scene whose materials are all diffuse (only then is "
-                             "its complete radiance one value per patch side), but material \"" + m.name +
-                             "\" is not; use normal or dstep");
+            throw ParameterError("scheme", "semi-iteration needs a scene whose materials are all diffuse (only then "
+                                           "is its complete radiance one value per patch side), but material \"" +
+                                               m.name + "\" is not; use normal or dstep");
 }
 
 void semiIterate(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,

@@ -7,6 +7,7 @@
 // own rb::Rng(seed, chain) and its own splat list merged in chain order, so a
 // seed gives bit-identical images for any thread count.
 
+#include "rb/core/option_table.h"
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
 #include "rb/sampling/sequence.h"
@@ -37,6 +38,17 @@ struct LightOptions {
     /// "chains=64 raysPerIteration=auto(36) directSpp=16".
     std::string describe() const;
 };
+
+/// The light methods' parameters (CLI --NAME, render block, keywords). The
+/// light method's iteration scheme and D (its walkLength) are read with the
+/// bundle's scheme parameters (methods.cpp).
+inline const OptionTable<LightOptions>& lightParameters() {
+    using O = LightOptions;
+    static const OptionTable<O> table = {
+        numberOption<O>("chains", &O::chains, 0, 65536, "independent chains (0 = 64)"),
+    };
+    return table;
+}
 
 /// --method light: SK98 §4 stochastic iteration with one ray per step.
 /// With `points`, the sequence experiment's form [SK98 §6.1]: a single chain

@@ -4,6 +4,7 @@
 // and next-event estimation on the area emitters, combined by MIS with the power
 // heuristic [Veach 1997, §9.2]; Russian roulette ends paths.
 
+#include "rb/core/option_table.h"
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
 #include "rb/scene/scene.h"
@@ -25,6 +26,17 @@ struct PathTracerOptions {
     /// "maxDepth=0 rrStartDepth=3 nee=on".
     std::string describe() const;
 };
+
+/// The path tracer's parameters (CLI --NAME, render block, keywords).
+inline const OptionTable<PathTracerOptions>& pathTracerParameters() {
+    using O = PathTracerOptions;
+    static const OptionTable<O> table = {
+        numberOption<O>("max-depth", &O::maxDepth, 0, 1000000,
+                        "maximum path length in segments (0 = Russian roulette only)"),
+        switchOption<O>("nee", &O::nee, "next-event estimation on the emitters (off: BSDF sampling only)"),
+    };
+    return table;
+}
 
 /// One iteration = one sample per pixel over the whole image ("spp"). Uses
 /// settings.seed and options.maxDepth (0: unlimited). The
