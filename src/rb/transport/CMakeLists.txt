@@ -4,4 +4,5 @@ add_subdirectory(bundle)
 add_subdirectory(light)
 rb_module(NAME transport
   SOURCES methods.cpp
-  DEPS rb_path_tracer rb_bundle rb_light rb_render)
+  DEPS rb_path_tracer rb_bundle rb_light rb_render
+  TESTS methods_test.cpp)

@@ -125,6 +125,9 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         choiceOption<O>("direct", &O::direct, {{"shadow", O::Direct::Shadow}, {"bundle", O::Direct::Bundle}},
                         "direct light by shadow rays (shadow) or by the bundles alone (bundle, the paper's pure "
                         "method)"),
+        numberOption<O>("shadow-area-fraction", &O::shadowAreaFraction, 0, 1,
+                        "direct shadow: emitters of at most this share of the surface area get shadow rays, larger "
+                        "ones the bundles"),
         numberOption<O>("eye-direct-every", &O::eyeDirectEvery, 1, 1000000,
                         "direct shadow: the eye's shadow rays run in every K-th iteration only"),
         switchOption<O>("average-direct", &O::averageDirect,
