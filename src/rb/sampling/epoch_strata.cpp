@@ -1,11 +1,12 @@
 #include "rb/sampling/sequences.h"
 
 #include "rb/core/check.h"
+#include "rb/sampling/streams.h"
 
 namespace rb {
 
 EpochStrataSequence::EpochStrataSequence(uint64_t seed, int strataPerSide, int streams)
-    : m_rng(seed, 0x57a7), m_side(strataPerSide) {
+    : m_rng(seed, streams::kEpochStrata), m_side(strataPerSide) {
     RB_CHECK(strataPerSide >= 1 && streams >= 1);
     m_streams.resize(size_t(streams));
     for (Stream& s : m_streams) {

@@ -2,12 +2,13 @@
 
 #include "rb/core/check.h"
 #include "rb/sampling/rng.h"
+#include "rb/sampling/streams.h"
 
 namespace rb {
 
 HaltonCpSequence::HaltonCpSequence(uint64_t seed) {
     // Own stream so the offset is independent of any other use of the seed.
-    Rng rng(seed, 0xc9);
+    Rng rng(seed, streams::kHaltonCp);
     for (double& o : m_offset) o = rng.next1Dd();
 }
 

@@ -6,6 +6,7 @@
 
 #include "rb/core/vec.h"
 #include "rb/sampling/rng.h"
+#include "rb/sampling/streams.h"
 
 #include <memory>
 #include <span>
@@ -35,7 +36,7 @@ public:
 /// The default: independent PCG32 values, one per coordinate.
 class PcgSequence final : public PointSequence {
 public:
-    explicit PcgSequence(uint64_t seed) : m_rng(seed, 0x5e9) {}
+    explicit PcgSequence(uint64_t seed) : m_rng(seed, streams::kPcgSequence) {}
     void next(std::span<float> out) override {
         for (float& x : out) x = m_rng.next1D();
     }

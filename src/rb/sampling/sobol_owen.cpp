@@ -2,6 +2,7 @@
 
 #include "rb/core/check.h"
 #include "rb/sampling/rng.h"
+#include "rb/sampling/streams.h"
 
 namespace rb {
 
@@ -41,7 +42,7 @@ uint32_t owenScramble(uint32_t x, uint32_t seed) {
 
 SobolOwenSequence::SobolOwenSequence(uint64_t seed) {
     // The first two seeds are those of the 2-D sequence; the others follow.
-    Rng rng(seed, 0x50b);
+    Rng rng(seed, streams::kSobolOwen);
     for (uint32_t& s : m_seeds) s = rng.nextU32();
 }
 

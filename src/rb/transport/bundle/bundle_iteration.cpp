@@ -5,6 +5,7 @@
 #include "rb/sampling/sequences.h"
 #include "rb/sampling/warp.h"
 #include "rb/transport/bundle/reflection.h"
+#include "rb/sampling/streams.h"
 
 #include <tbb/parallel_for.h>
 
@@ -13,13 +14,6 @@
 
 namespace rb {
 
-namespace {
-
-/// Own stream for the raster rotation and shift, so that the direction sequence
-/// is the only thing a sequence experiment changes (SK98 §6.1).
-constexpr uint64_t kRasterStream = 0xb0d1e5ull;
-
-}  // namespace
 
 std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const BundleOptions& options) {
     std::vector<BundleMaterial> out;
@@ -60,7 +54,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
       m_geometry(sceneGeometry(scene, options)),
       m_directions(directions ? std::move(directions) : std::make_unique<EpochStrataSequence>(
                                                    settings.seed, kEpochStrataPerSide, kEpochStrataStreams)),
-      m_rasterRng(settings.seed, kRasterStream),
+      m_rasterRng(settings.seed, streams::kRaster),
       m_engine(options.engine == BundleOptions::Engine::Exact ? makeExactEngine() : makePainterEngine()),
       m_eye(scene, m_geometry, options, settings.seed) {
     if (options.direct == BundleOptions::Direct::Shadow) {

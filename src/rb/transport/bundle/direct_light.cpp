@@ -5,6 +5,7 @@
 #include "rb/geometry/ray_caster.h"
 #include "rb/sampling/warp.h"
 #include "rb/transport/bundle/visibility_engine.h"
+#include "rb/sampling/streams.h"
 
 #include <tbb/parallel_for.h>
 
@@ -15,9 +16,6 @@ namespace rb {
 
 namespace {
 
-/// Stream of the patch NEE of (iteration, chunk); own high bits, so that it
-/// never meets the eye's, the item buffer's or the raster's streams.
-constexpr uint64_t kPatchDirectStream = 0x2d1ull << 52;
 
 /// Light-leak guard as in the path tracer: a direction counts only if it lies on
 /// the same side of the surface for the shading and the geometric normal.
@@ -85,7 +83,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t c = r.begin(); c != r.end(); ++c) {
-            Rng rng(m_seed, kPatchDirectStream + (uint64_t(iteration) << 20) + c);
+            Rng rng(m_seed, streams::patchDirect(uint64_t(iteration), c));
             const size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
             for (size_t i = lo; i < hi; ++i) {
                 out.plus[i] = out.minus[i] = Rgb();

@@ -2,6 +2,7 @@
 
 #include "rb/core/check.h"
 #include "rb/transport/bundle/visibility_engine.h"
+#include "rb/sampling/streams.h"
 
 #include <tbb/parallel_for.h>
 
@@ -18,8 +19,6 @@ constexpr int kRowsPerTask = 4;
 /// the same object and material and their normals differ by less than ~45°, so
 /// that smoothing does not blur across creases (box corners) or materials.
 constexpr float kSmoothCos = 0.7f;
-/// Stream of the eye NEE of (round, row task), apart from all other streams.
-constexpr uint64_t kEyeDirectStream = 0x2e1ull << 52;
 }  // namespace
 
 EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options,
@@ -147,7 +146,7 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                       [&](const tbb::blocked_range<int>& r) {
         for (int task = r.begin(); task != r.end(); ++task) {
             int y0 = task * kRowsPerTask, y1 = std::min(H, y0 + kRowsPerTask);
-            Rng rng(light ? light->seed() : 0, kEyeDirectStream + (uint64_t(direct.round) << 20) + uint64_t(task));
+            Rng rng(light ? light->seed() : 0, streams::eyeDirect(uint64_t(direct.round), uint64_t(task)));
             for (size_t p = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W); p < end; ++p) {
                 if (light) {
                     Rgb Pd;

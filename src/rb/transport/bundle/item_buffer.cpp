@@ -3,6 +3,7 @@
 #include "rb/core/check.h"
 #include "rb/sampling/rng.h"
 #include "rb/transport/bundle/visibility_engine.h"
+#include "rb/sampling/streams.h"
 
 #include <tbb/parallel_for.h>
 
@@ -10,10 +11,6 @@
 #include <vector>
 
 namespace rb {
-
-namespace {
-constexpr uint64_t kItemBufferStream = 0x17e3b0000ull;
-}
 
 ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t seed) {
     RB_CHECK(samplesPerPixel >= 1);
@@ -27,7 +24,7 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
     const bool stratified = strata * strata == samplesPerPixel;
     tbb::parallel_for(tbb::blocked_range<int>(0, buf.height, 1), [&](const tbb::blocked_range<int>& r) {
         for (int y = r.begin(); y != r.end(); ++y) {
-            Rng rng(seed, kItemBufferStream + uint64_t(y));
+            Rng rng(seed, streams::itemBufferRow(uint64_t(y)));
             std::vector<uint32_t> stratum(static_cast<size_t>(samplesPerPixel));
             for (int x = 0; x < buf.width; ++x) {
                 size_t pixel = size_t(y) * size_t(buf.width) + size_t(x);

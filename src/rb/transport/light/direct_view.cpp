@@ -1,6 +1,7 @@
 #include "rb/transport/light/direct_view.h"
 
 #include "rb/sampling/rng.h"
+#include "rb/sampling/streams.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -55,7 +56,7 @@ Film directView(const Scene& scene, uint64_t seed, int samplesPerPixel) {
     const int strata = std::max(1, int(std::sqrt(double(std::max(samplesPerPixel, 1)))));
     Film coarse(width, height);
     forEachPixel(width, height, [&](int x, int y) {
-        coarse.at(x, y) = pixelMean(scene, x, y, strata, seed, kDirectViewStream + uint64_t(y) * uint64_t(width) + uint64_t(x));
+        coarse.at(x, y) = pixelMean(scene, x, y, strata, seed, streams::directView(uint64_t(y) * uint64_t(width) + uint64_t(x)));
     });
     // Emitter edges: an emitter is ~100x brighter than what it borders, so a thin
     // sliver of it that the coarse strata miss is a large error in M·Le, which is
@@ -72,7 +73,7 @@ Film directView(const Scene& scene, uint64_t seed, int samplesPerPixel) {
             }
         if (!uniform)
             film.at(x, y) = pixelMean(scene, x, y, kEdgeStrata, seed,
-                                      kDirectViewStream + pixels + uint64_t(y) * uint64_t(width) + uint64_t(x));
+                                      streams::directView(pixels + uint64_t(y) * uint64_t(width) + uint64_t(x)));
     });
     return film;
 }

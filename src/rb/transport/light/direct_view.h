@@ -13,14 +13,12 @@ namespace rb {
 /// Average of Le (or the environment for rays that escape) over jittered primary
 /// rays on a ⌊√n⌋² grid of strata per pixel (n = samplesPerPixel); pixels near an
 /// emitter edge (a non-uniform 3x3 neighbourhood) get kEdgeStrata² strata instead.
-/// Each pixel and pass has its own rb::Rng stream from kDirectViewStream on:
+/// Each pixel and pass has its own rb::Rng stream, streams::directView(pixel):
 /// thread-count independent.
 Film directView(const Scene& scene, uint64_t seed, int samplesPerPixel);
 
 /// Strata per axis for pixels on an emitter edge (1024 rays per such pixel).
 inline constexpr int kEdgeStrata = 32;
 
-/// Rng streams at and above this value are reserved for directView().
-inline constexpr uint64_t kDirectViewStream = uint64_t(1) << 40;
 
 }  // namespace rb

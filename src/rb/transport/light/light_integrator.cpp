@@ -8,6 +8,7 @@
 #include "rb/transport/light/direct_view.h"
 #include "rb/transport/light/light_path.h"
 #include "rb/transport/light/single_ray.h"
+#include "rb/sampling/streams.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -78,9 +79,9 @@ public:
             m_chains.reserve(size_t(count));
             for (int c = 0; c < count; ++c) {
                 if constexpr (std::is_same_v<Chain, SingleRayChain>)
-                    m_chains.emplace_back(scene, settings.seed, uint64_t(c), options.walkLength);
+                    m_chains.emplace_back(scene, settings.seed, streams::lightChain(uint64_t(c)), options.walkLength);
                 else
-                    m_chains.emplace_back(scene, settings.seed, uint64_t(c));
+                    m_chains.emplace_back(scene, settings.seed, streams::lightChain(uint64_t(c)));
             }
         }
         // Rays per chain and iteration: about one per pixel over all chains.

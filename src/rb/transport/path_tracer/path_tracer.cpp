@@ -4,6 +4,7 @@
 #include "rb/sampling/rng.h"
 #include "rb/transport/path_tracer/path_integrator.h"
 #include "rb/transport/path_tracer/path_kernel.h"
+#include "rb/sampling/streams.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -42,7 +43,7 @@ void PathTracer::iterate(int64_t index) {
         tbb::blocked_range<int>(0, numTiles, 1),
         [&](const tbb::blocked_range<int>& range) {
             for (int tile = range.begin(); tile != range.end(); ++tile) {
-                Rng rng(m_seed, uint64_t(index) * uint64_t(numTiles) + uint64_t(tile));
+                Rng rng(m_seed, streams::pathTile(uint64_t(index), uint64_t(numTiles), uint64_t(tile)));
                 PathStats stats;
                 const int x0 = (tile % m_tilesX) * kTileSize, y0 = (tile / m_tilesX) * kTileSize;
                 const int x1 = std::min(x0 + kTileSize, m_width), y1 = std::min(y0 + kTileSize, m_height);

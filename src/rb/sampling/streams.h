@@ -1,0 +1,45 @@
+#pragma once
+// Every stream of Rng(seed, stream) the renderer draws from, in one place.
+// A run's seed picks the generator; the stream number says what it is for,
+// so that no two uses within a run share numbers (pcg32's streams are
+// independent sequences), and a sequence experiment that swaps the
+// directions changes nothing else (SK98 §6.1). The bases keep the numbers
+// they had before they were gathered here: images stay bit-identical.
+//
+// Within one run the ranges are disjoint (streams_test.cpp):
+//   [0, 2^40)                     light chains (chain c), or path tiles (spp · tiles + tile)
+//   [2^40, 2^41)                  the light methods' emitter image, per pixel
+//   0x5e9, 0x57a7, 0x50b, 0xc9    the pcg, strata, sobol-owen and halton-cp sequences
+//   0xb0d1e5                      the bundle method's raster rotation and shift
+//   [0x17e3b0000, +2^24)          the item buffer, per image row
+//   [0x2d1 · 2^52, +2^52)         the patches' shadow rays: (iteration << 20) + chunk
+//   [0x2e1 · 2^52, +2^52)         the eye's shadow rays: (round << 20) + row task
+
+#include <cstdint>
+
+namespace rb::streams {
+
+inline constexpr uint64_t kDirectView = uint64_t(1) << 40;
+inline constexpr uint64_t kPcgSequence = 0x5e9;
+inline constexpr uint64_t kEpochStrata = 0x57a7;
+inline constexpr uint64_t kSobolOwen = 0x50b;
+inline constexpr uint64_t kHaltonCp = 0xc9;
+inline constexpr uint64_t kRaster = 0xb0d1e5;
+inline constexpr uint64_t kItemBuffer = 0x17e3b0000ull;
+inline constexpr uint64_t kPatchDirect = 0x2d1ull << 52;
+inline constexpr uint64_t kEyeDirect = 0x2e1ull << 52;
+
+/// Light chain c of the light methods.
+constexpr uint64_t lightChain(uint64_t chain) { return chain; }
+/// Sample `index` (the spp counter) of path-tracer tile `tile` of `tiles`.
+constexpr uint64_t pathTile(uint64_t index, uint64_t tiles, uint64_t tile) { return index * tiles + tile; }
+/// Pixel `pixel` of the emitter image (and `pixel + pixels` for its refinement).
+constexpr uint64_t directView(uint64_t pixel) { return kDirectView + pixel; }
+/// Image row y of the item buffer.
+constexpr uint64_t itemBufferRow(uint64_t y) { return kItemBuffer + y; }
+/// The patches' shadow rays of one iteration, chunk by chunk.
+constexpr uint64_t patchDirect(uint64_t iteration, uint64_t chunk) { return kPatchDirect + (iteration << 20) + chunk; }
+/// The eye's shadow rays of one round, row task by row task.
+constexpr uint64_t eyeDirect(uint64_t round, uint64_t task) { return kEyeDirect + (round << 20) + task; }
+
+}  // namespace rb::streams
