@@ -29,6 +29,7 @@ public:
         for (Rgb& p : f.pixels()) p = Rgb(v, v, v);
         return f;
     }
+    std::vector<const ImageSum*> imageSums() const override { return {}; }  // an image by formula
     std::string describe() const override { return "fake scale=" + std::to_string(m_scale); }
 
 private:

@@ -5,9 +5,11 @@
 // tracers), each folded into a running image estimate.
 
 #include "rb/image/film.h"
+#include "rb/image/image_sum.h"
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace rb {
 
@@ -19,6 +21,9 @@ public:
     virtual void iterate(int64_t index) = 0;
     /// The current estimate: the average of the iterations so far (after burn-in).
     virtual Film image() const = 0;
+    /// The accumulators image() weights: summing them over runs of the same
+    /// settings and seeds apart merges those runs (image/image_sum.h).
+    virtual std::vector<const ImageSum*> imageSums() const = 0;
     /// What one iteration is called in progress output, e.g. "spp" or "iterations".
     virtual std::string unitName() const { return "iterations"; }
     /// One line with the method and all of its settings, logged at startup.

@@ -18,6 +18,7 @@ public:
         f[0] = Rgb(float(m_count));
         return f;
     }
+    std::vector<const ImageSum*> imageSums() const override { return {}; }  // no sums: a count
     std::string describe() const override { return "counting"; }
     int64_t m_count = 0;
 };

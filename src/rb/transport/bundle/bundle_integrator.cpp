@@ -26,6 +26,7 @@ public:
         ++m_next;
     }
     Film image() const override { return m_iteration.image(); }
+    std::vector<const ImageSum*> imageSums() const override { return m_iteration.imageSums(); }
     std::string describe() const override {
         std::ostringstream os;
         os << m_iteration.options().describe() << " map-resolution=" << m_iteration.mapResolution()

@@ -68,9 +68,10 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     if (options.scheme == BundleOptions::Scheme::Semi) m_average.resize(n);
     m_L.resize(n);
     m_I.resize(n);
-    m_sums.assign(3 * size_t(m_eye.width()) * size_t(m_eye.height()), 0.0);
-    if (m_direct) m_directSums.assign(m_sums.size(), 0.0);
-    if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSums.assign(m_sums.size(), 0.0);
+    const size_t pixels = size_t(m_eye.width()) * size_t(m_eye.height());
+    m_bundleSum = ImageSum(pixels);
+    if (m_direct) m_directSum = ImageSum(pixels);
+    if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSum = ImageSum(pixels);
     if (options.gatherEvery < 0)
         throw InputError("gather-every: must be >= 0, got " + std::to_string(options.gatherEvery));
     if (m_options.gatherEvery == 0)
@@ -108,7 +109,7 @@ void BundleIteration::step(bool estimateImage) {
     const bool dstep = m_options.scheme == BundleOptions::Scheme::DStep;
     const int64_t D = dstep ? m_options.walkLength : 1;
     const bool walkStart = m_iterations % D == 0;
-    if (dstep && m_estimates == 0 && !walkStart) estimateImage = false;
+    if (dstep && m_bundleSum.count == 0 && !walkStart) estimateImage = false;
 
     // 4. Image estimate from I, before I is reflected away.
     if (estimateImage) {
@@ -116,18 +117,19 @@ void BundleIteration::step(bool estimateImage) {
         const LineIndex* lines = m_options.gather == BundleOptions::Gather::Line ? m_engine->lines() : nullptr;
         std::optional<GatherLines> lineSet;
         EyeGatherPass gather;
-        if (lines && m_estimates % m_options.gatherEvery == 0) {
+        if (lines && m_bundleSum.count % m_options.gatherEvery == 0) {
             lineSet.emplace(*lines, map, m_geometry, m_L, m_scene.environment(),
-                            gatherRadius(m_options.gatherRadius, m_gatherEstimates));
-            gather = {&*lineSet, &m_gatherSums, m_gatherEstimates};
+                            gatherRadius(m_options.gatherRadius, m_gatherSum.count));
+            gather = {&*lineSet, &m_gatherSum.sums, m_gatherSum.count};
         }
         EyeDirectPass direct;
-        if (m_direct && m_estimates % m_options.eyeDirectEvery == 0)
-            direct = {m_direct.get(), m_directEstimates, &m_directSums};
-        m_eye.accumulate(m_I, m_d, float(D) * m_weight, m_options.twoWay, m_estimates, m_sums, direct, gather);
-        if (gather.lines) ++m_gatherEstimates;
-        ++m_estimates;
-        if (direct.light) ++m_directEstimates;
+        if (m_direct && m_bundleSum.count % m_options.eyeDirectEvery == 0)
+            direct = {m_direct.get(), m_directSum.count, &m_directSum.sums};
+        m_eye.accumulate(m_I, m_d, float(D) * m_weight, m_options.twoWay, m_bundleSum.count, m_bundleSum.sums, direct,
+                         gather);
+        if (gather.lines) ++m_gatherSum.count;
+        ++m_bundleSum.count;
+        if (direct.light) ++m_directSum.count;
         m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
     }
 
@@ -144,7 +146,7 @@ void BundleIteration::step(bool estimateImage) {
     const PatchRadiance* direct = m_direct ? &m_D : nullptr;
     if (m_options.scheme == BundleOptions::Scheme::Semi) {
         // α_n = 1/n over the estimated iterations; 1 (normal iteration) during burn-in.
-        const float alpha = estimateImage ? 1.0f / float(m_estimates) : 1.0f;
+        const float alpha = estimateImage ? 1.0f / float(m_bundleSum.count) : 1.0f;
         semiIterate(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, direct, alpha, m_average, m_L);
     } else {
         reflect(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, m_L, direct, withSource);
@@ -155,33 +157,21 @@ void BundleIteration::step(bool estimateImage) {
 }
 
 Film BundleIteration::image() const {
-    Film film(m_eye.width(), m_eye.height());
-    if (m_estimates == 0) return film;
-    const double inv = 1.0 / double(m_estimates);
-    const double invDirect = m_directEstimates > 0 ? 1.0 / double(m_directEstimates) : 0.0;
+    const int64_t n = m_bundleSum.count;
+    if (n == 0) return Film(m_eye.width(), m_eye.height());
     // The correction enters with weight N/(N + n0) (BundleOptions::gatherShrink).
     const double n0 = double(m_options.gatherShrink);
-    const double invGather = m_gatherEstimates > 0
-                                 ? double(m_estimates) / (double(m_estimates) + n0) / double(m_gatherEstimates)
-                                 : 0.0;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, film.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t p = r.begin(); p != r.end(); ++p) {
-            double c[3];
-            for (int k = 0; k < 3; ++k) {
-                c[k] = m_sums[3 * p + k] * inv;
-                if (invDirect > 0) c[k] += m_directSums[3 * p + k] * invDirect;
-                if (invGather > 0) c[k] += m_gatherSums[3 * p + k] * invGather;
-            }
-            film[p] = Rgb(float(c[0]), float(c[1]), float(c[2]));
-        }
-    }, tbb::simple_partitioner());
-    return film;
+    const auto average = [](const ImageSum& s, double weight) { return s.count > 0 ? weight / double(s.count) : 0.0; };
+    return weightedImage(m_eye.width(), m_eye.height(),
+                         {{&m_bundleSum, 1.0 / double(n)},
+                          {&m_directSum, average(m_directSum, 1.0)},
+                          {&m_gatherSum, average(m_gatherSum, double(n) / (double(n) + n0))}});
 }
 
-std::vector<BundleIteration::ImagePart> BundleIteration::imageParts() const {
-    std::vector<ImagePart> parts{{&m_sums, m_estimates}};
-    if (!m_directSums.empty()) parts.push_back({&m_directSums, m_directEstimates});
-    if (!m_gatherSums.empty()) parts.push_back({&m_gatherSums, m_gatherEstimates});
+std::vector<const ImageSum*> BundleIteration::imageSums() const {
+    std::vector<const ImageSum*> parts{&m_bundleSum};
+    if (!m_directSum.empty()) parts.push_back(&m_directSum);
+    if (!m_gatherSum.empty()) parts.push_back(&m_gatherSum);
     return parts;
 }
 

@@ -38,17 +38,13 @@ public:
 
     /// The average of the image estimates so far (black before the first).
     Film image() const;
-    int64_t estimates() const { return m_estimates; }
-    /// One additive part of the image: the sum (r, g, b per pixel, row-major) of
-    /// the estimates that included it, and their count. The image is the sum
-    /// of the parts' averages (the gather correction's scaled, image()).
-    struct ImagePart {
-        const std::vector<double>* sums;
-        int64_t count;
-    };
-    /// The bundle estimate with emission, then, where present, the eye's direct
-    /// light and the per-point gather's correction.
-    std::vector<ImagePart> imageParts() const;
+    int64_t estimates() const { return m_bundleSum.count; }
+    /// The additive parts of the image, each the sum of the estimates that
+    /// included it with their count: the bundle estimate with emission, then,
+    /// where present, the eye's direct light and the per-point gather's
+    /// correction. The image is the sum of their averages (the correction's
+    /// scaled, image()).
+    std::vector<const ImageSum*> imageSums() const;
     int imageWidth() const { return m_eye.width(); }
     int imageHeight() const { return m_eye.height(); }
     int64_t iterations() const { return m_iterations; }
@@ -72,7 +68,8 @@ public:
     /// Fragment lists / id buffer, which scale with the map, not the patches.
     size_t engineScratchBytes() const { return m_engine->scratchBytes(); }
     size_t imageBytes() const {
-        return m_eye.bytes() + (m_sums.capacity() + m_directSums.capacity() + m_gatherSums.capacity()) * sizeof(double);
+        return m_eye.bytes() +
+               (m_bundleSum.sums.capacity() + m_directSum.sums.capacity() + m_gatherSum.sums.capacity()) * sizeof(double);
     }
 
 private:
@@ -96,12 +93,9 @@ private:
     Vec3 m_d;
     PatchRadiance m_L;
     PatchIncoming m_I;
-    std::vector<double> m_sums;          ///< the bundle estimate (with emission) of every pixel
-    std::vector<double> m_directSums;    ///< the eye's shadow-ray direct light, its own count
-    std::vector<double> m_gatherSums;    ///< the per-point gather's corrections, their own count
-    int64_t m_estimates = 0;
-    int64_t m_directEstimates = 0;
-    int64_t m_gatherEstimates = 0;
+    ImageSum m_bundleSum;  ///< the bundle estimate (with emission) of every pixel; count = estimates
+    ImageSum m_directSum;  ///< the eye's shadow-ray direct light, its own count
+    ImageSum m_gatherSum;  ///< the per-point gather's corrections, their own count
     int64_t m_iterations = 0;
     PhaseTimes m_times;
 };

@@ -51,27 +51,22 @@ inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int l
     // Each part of the image (bundle, eye direct, gather correction) is
     // averaged over the batch's estimates of that part; the gather correction
     // enters with weight 1, its limit (BundleIteration::image()).
-    std::vector<std::vector<double>> previous;
-    std::vector<int64_t> previousCount;
-    for (const auto& part : it.imageParts()) {
-        previous.emplace_back(part.sums->size(), 0.0);
-        previousCount.push_back(part.count);
-    }
+    // A batch's own sums are the accumulators' growth over it.
+    std::vector<ImageSum> previous;
+    for (const ImageSum* part : it.imageSums()) previous.push_back(*part);
     for (int b = 0; b < batches; ++b) {
         for (int i = 0; i < length; ++i) it.step(true);
-        Film batch(it.imageWidth(), it.imageHeight());
-        const auto parts = it.imageParts();
+        const auto parts = it.imageSums();
+        std::vector<ImageSum> batch(parts.size());
+        std::vector<WeightedSum> weighted;
         for (size_t k = 0; k < parts.size(); ++k) {
-            const std::vector<double>& now = *parts[k].sums;
-            const int64_t n = parts[k].count - previousCount[k];
-            if (n > 0)
-                for (size_t p = 0; p < batch.size(); ++p)
-                    for (int c = 0; c < 3; ++c)
-                        batch[p][c] += float((now[3 * p + c] - previous[k][3 * p + c]) / double(n));
-            previous[k] = now;
-            previousCount[k] = parts[k].count;
+            batch[k] = *parts[k];
+            for (size_t i = 0; i < batch[k].sums.size(); ++i) batch[k].sums[i] -= previous[k].sums[i];
+            batch[k].count -= previous[k].count;
+            previous[k] = *parts[k];
         }
-        out.batches.push_back(batch);
+        for (const ImageSum& s : batch) weighted.push_back({&s, s.count > 0 ? 1.0 / double(s.count) : 0.0});
+        out.batches.push_back(weightedImage(it.imageWidth(), it.imageHeight(), weighted));
     }
     return out;
 }

@@ -90,7 +90,7 @@ public:
         m_perChain = perChain.resolvedRaysPerIteration(int(m_pixels));
         m_splats.resize(m_chains.size());
         m_countedNow.assign(m_chains.size(), 0);
-        m_sum.assign(3 * m_pixels, 0.0);
+        m_image = ImageSum(m_pixels);
         m_direct = directView(scene, settings.seed, options.resolvedDirectSamples());
     }
 
@@ -110,21 +110,19 @@ public:
         // Merge in chain order, then in step order: the sum is thread-count independent.
         for (size_t c = 0; c < m_chains.size(); ++c) {
             for (const Splat& s : m_splats[c])
-                for (int ch = 0; ch < 3; ++ch) m_sum[3 * size_t(s.pixel) + size_t(ch)] += double(s.value[ch]);
-            m_counted += m_countedNow[c];
+                for (int ch = 0; ch < 3; ++ch) m_image.sums[3 * size_t(s.pixel) + size_t(ch)] += double(s.value[ch]);
+            m_image.count += m_countedNow[c];
         }
     }
 
     Film image() const override {
-        Film film = m_direct;
-        if (m_counted == 0) return film;
+        if (m_image.count == 0) return m_direct;
         // Normal iteration: P̃ = M Le + (1/K) Σ_k M T*_k L_{k-1}, K = counted units of all
         // chains; D-step: M Le + (D/K) Σ_k M T*_k Y_{k-1}, the average over walks.
-        double inv = double(m_walkLength) / double(m_counted);
-        for (size_t i = 0; i < m_pixels; ++i)
-            film[i] += Rgb(float(m_sum[3 * i] * inv), float(m_sum[3 * i + 1] * inv), float(m_sum[3 * i + 2] * inv));
-        return film;
+        return weightedImage(m_direct.width(), m_direct.height(),
+                             {{&m_image, double(m_walkLength) / double(m_image.count)}}, &m_direct);
     }
+    std::vector<const ImageSum*> imageSums() const override { return {&m_image}; }
 
     std::string unitName() const override { return "iterations"; }
 
@@ -162,10 +160,10 @@ private:
     int m_perChain = 1;
     std::vector<Chain> m_chains;
     std::vector<std::vector<Splat>> m_splats;
-    std::vector<double> m_sum;
+    ImageSum m_image;  ///< the splats' sums; count = units of all chains in the image
     Film m_direct;
     std::vector<int64_t> m_countedNow;  ///< per chain, units counted in the last iterate()
-    int64_t m_done = 0, m_counted = 0;  ///< m_counted: units of all chains in the image
+    int64_t m_done = 0;
 };
 
 }  // namespace

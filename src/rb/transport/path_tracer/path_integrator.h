@@ -21,11 +21,12 @@ public:
 
     void iterate(int64_t index) override;
     Film image() const override;
+    std::vector<const ImageSum*> imageSums() const override { return {&m_image}; }
     std::string unitName() const override { return "spp"; }
     std::string describe() const override;
 
     /// Iterations (samples per pixel) folded into the image so far.
-    int64_t samplesPerPixel() const { return m_spp; }
+    int64_t samplesPerPixel() const { return m_image.count; }
     /// Rays traced so far (closest-hit and shadow), for throughput figures.
     uint64_t raysTraced() const { return m_rays; }
     const PathTracerOptions& options() const { return m_options; }
@@ -36,9 +37,8 @@ private:
     uint64_t m_seed;
     int m_width, m_height;
     int m_tilesX, m_tilesY;
-    std::vector<double> m_sum;          // 3 per pixel: running sums of the samples
+    ImageSum m_image;                   // the samples' sums; count = samples per pixel
     std::vector<uint64_t> m_tileRays;   // per tile, for the current iteration
-    int64_t m_spp = 0;
     uint64_t m_rays = 0;
 };
 

@@ -28,7 +28,7 @@ PathTracer::PathTracer(const Scene& scene, const RenderSettings& settings, const
     m_height = scene.camera().height();
     m_tilesX = (m_width + kTileSize - 1) / kTileSize;
     m_tilesY = (m_height + kTileSize - 1) / kTileSize;
-    m_sum.assign(size_t(m_width) * size_t(m_height) * 3, 0.0);
+    m_image = ImageSum(size_t(m_width) * size_t(m_height));
     m_tileRays.assign(size_t(m_tilesX) * size_t(m_tilesY), 0);
 }
 
@@ -55,7 +55,7 @@ void PathTracer::iterate(int64_t index) {
                         Rgb L = estimateRadiance(m_scene, ray, m_options, rng, stats);
                         // A NaN or Inf radiance is a bug in a BSDF or here, never input.
                         RB_CHECK(L.isFinite());
-                        double* s = &m_sum[3 * (size_t(y) * size_t(m_width) + size_t(x))];
+                        double* s = &m_image.sums[3 * (size_t(y) * size_t(m_width) + size_t(x))];
                         s[0] += double(L.r);
                         s[1] += double(L.g);
                         s[2] += double(L.b);
@@ -66,16 +66,12 @@ void PathTracer::iterate(int64_t index) {
         },
         tbb::simple_partitioner());
     for (uint64_t r : m_tileRays) m_rays += r;
-    ++m_spp;
+    ++m_image.count;
 }
 
 Film PathTracer::image() const {
-    Film film(m_width, m_height);
-    if (m_spp == 0) return film;
-    const double inv = 1.0 / double(m_spp);
-    for (size_t i = 0; i < film.size(); ++i)
-        film[i] = Rgb(float(m_sum[3 * i] * inv), float(m_sum[3 * i + 1] * inv), float(m_sum[3 * i + 2] * inv));
-    return film;
+    if (m_image.count == 0) return Film(m_width, m_height);
+    return weightedImage(m_width, m_height, {{&m_image, 1.0 / double(m_image.count)}});
 }
 
 std::string PathTracer::describe() const {

@@ -1,0 +1,32 @@
+#include "rb/image/image_sum.h"
+
+#include "rb/core/check.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace rb {
+
+void ImageSum::merge(const ImageSum& other) {
+    RB_CHECK(other.sums.size() == sums.size());
+    for (size_t i = 0; i < sums.size(); ++i) sums[i] += other.sums[i];
+    count += other.count;
+}
+
+Film weightedImage(int width, int height, const std::vector<WeightedSum>& parts, const Film* base) {
+    Film film = base ? *base : Film(width, height);
+    RB_CHECK(film.width() == width && film.height() == height);
+    for (const WeightedSum& part : parts) RB_CHECK(part.scale == 0 || part.sum->sums.size() == 3 * film.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, film.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t p = r.begin(); p != r.end(); ++p) {
+            double c[3] = {0, 0, 0};
+            for (const WeightedSum& part : parts)
+                if (part.scale > 0)
+                    for (int k = 0; k < 3; ++k) c[k] += part.sum->sums[3 * p + size_t(k)] * part.scale;
+            film[p] += Rgb(float(c[0]), float(c[1]), float(c[2]));
+        }
+    }, tbb::simple_partitioner());
+    return film;
+}
+
+}  // namespace rb
