@@ -1,6 +1,8 @@
 #include "cli_util.h"
 
 #include "rb/core/error.h"
+#include "rb/scene/formats/scene_formats.h"
+#include "rb/core/text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -24,17 +26,13 @@ void checkOutputPath(const std::string& flag, const std::string& path, const std
 }
 
 namespace {
-std::string builtinList() {
-    std::string list;
-    for (const std::string& n : builtinSceneNames()) list += (list.empty() ? "" : ", ") + n;
-    return list;
-}
+std::string builtinList() { return joined(builtinSceneNames()); }
 }  // namespace
 
 void SceneFlags::add(CLI::App& app) {
     m_app = &app;
     app.add_option("scene", scene, "A built-in scene (" + builtinList() + "; parameters as "
-                                   "furnace:albedo=0.5,emission=0.5), or a .json, .obj, .ply or .bpt file")
+                                   "furnace:albedo=0.5,emission=0.5), or a " + sceneFormatList() + " file")
         ->required();
     app.add_option("--resolution", resolution, "Image size WxH, overriding the camera's");
     app.add_option("--patches", patches, "Subdivide uniformly to about N patches");
@@ -102,14 +100,9 @@ void ParameterFlags::add(CLI::App& app) {
         }
     for (const std::string& name : order) {
         const auto& [spec, owners] = specs.at(name);
-        std::string help;
-        for (const std::string& o : owners) help += (help.empty() ? "" : ", ") + o;
+        std::string help = joined(owners);
         help += (help.empty() ? "" : ": ") + spec.doc;
-        if (!spec.choices.empty()) {
-            std::string list;
-            for (const std::string& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
-            help += " (" + list + ")";
-        }
+        if (!spec.choices.empty()) help += " (" + joined(spec.choices) + ")";
         if (!spec.defaultText.empty() && owners.size() <= 1) help += " [default " + spec.defaultText + "]";
         app.add_option("--" + name, m_text[name], help);
     }

@@ -2,6 +2,7 @@
 
 #include "rb/core/error.h"
 #include "rb/experiments/svg_plot.h"
+#include "rb/core/text.h"
 
 #include <cstdio>
 #include <fstream>
@@ -21,9 +22,7 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
 size_t columnIndex(const std::vector<std::string>& header, const std::string& name, const std::string& file) {
     for (size_t i = 0; i < header.size(); ++i)
         if (header[i] == name) return i;
-    std::string list;
-    for (const std::string& h : header) list += (list.empty() ? "" : ", ") + h;
-    throw InputError(FileLoc{file, 1}, "no column \"" + name + "\" (columns: " + list + ")");
+    throw InputError(FileLoc{file, 1}, "no column \"" + name + "\" (columns: " + joined(header) + ")");
 }
 }  // namespace
 

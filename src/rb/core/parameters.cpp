@@ -1,4 +1,5 @@
 #include "rb/core/parameters.h"
+#include "rb/core/text.h"
 
 #include <nlohmann/json.hpp>
 
@@ -23,12 +24,6 @@ std::string rangeText(const ParameterSpec& s) {
     if (lo) return ">= " + number(s.lo);
     if (hi) return "<= " + number(s.hi);
     return "";
-}
-
-std::string list(const std::vector<std::string>& items) {
-    std::string out;
-    for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
-    return out;
 }
 
 // The value as a double, from a number or from text that is one number and
@@ -142,7 +137,7 @@ std::optional<ParameterValue> ParameterSet::read(const ParameterSpec& spec) cons
             if (!spec.choices.empty()) {
                 bool known = false;
                 for (const std::string& c : spec.choices) known = known || c == *s;
-                if (!known) fail(spec.name, "unknown value \"" + *s + "\" (available: " + list(spec.choices) + ")");
+                if (!known) fail(spec.name, "unknown value \"" + *s + "\" (available: " + joined(spec.choices) + ")");
             }
             return *s;
         }

@@ -1,6 +1,7 @@
 #include "rb/sampling/sequences.h"
 
 #include "rb/core/error.h"
+#include "rb/core/text.h"
 
 #include <functional>
 #include <utility>
@@ -33,9 +34,7 @@ const std::vector<std::pair<std::string, Maker>>& registry() {
 std::unique_ptr<PointSequence> makeSequence(const std::string& name, uint64_t seed) {
     for (const auto& [key, make] : registry())
         if (key == name) return make(seed);
-    std::string list;
-    for (const auto& entry : registry()) list.append(list.empty() ? "" : ", ").append(entry.first);
-    throw InputError("sequence: unknown sequence \"" + name + "\" (available: " + list + ")");
+    throw InputError("sequence: unknown sequence \"" + name + "\" (available: " + joined(sequenceNames()) + ")");
 }
 
 std::vector<std::string> sequenceNames() {

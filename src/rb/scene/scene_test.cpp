@@ -1,6 +1,6 @@
 // Scene module: built-in scenes, tessellation, emitters.
 #include "rb/core/math.h"
-#include "rb/scene/builtin_scenes.h"
+#include "rb/scene/builtin/builtin_scenes.h"
 #include "rb/scene/loader.h"
 #include "rb/scene/scene_info.h"
 #include "rb/sampling/rng.h"

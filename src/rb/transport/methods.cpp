@@ -5,18 +5,13 @@
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/light/light.h"
 #include "rb/transport/path_tracer/path_tracer.h"
+#include "rb/core/text.h"
 
 #include <algorithm>
 
 namespace rb {
 
 namespace {
-
-std::string joined(const std::vector<std::string>& items) {
-    std::string out;
-    for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
-    return out;
-}
 
 /// The randomization points of bundle (its global directions) and light
 /// (then one chain, the paper's single walk), for the sequence experiment.

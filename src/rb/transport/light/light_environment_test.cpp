@@ -6,7 +6,7 @@
 // bounces between the walls, against the path tracer.
 
 #include "rb/scene/builder.h"
-#include "rb/scene/json_scene.h"
+#include "rb/scene/formats/json_scene.h"
 #include "rb/transport/light/light_test_util.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 

@@ -2,7 +2,7 @@
 // estimators (BSDF sampling alone vs BSDF sampling + NEE with MIS), which share
 // no code for direct light: a wrong pdf conversion or MIS weight shows up here.
 #include "rb/scene/builder.h"
-#include "rb/scene/builtin_scenes.h"
+#include "rb/scene/builtin/builtin_scenes.h"
 #include "rb/scene/loader.h"
 #include "rb/scene/shapes.h"
 #include "rb/transport/path_tracer/path_test_util.h"

@@ -1,10 +1,10 @@
 // The paper's second test scene [SK98 §7, 56745 patches]: a golden
 // sphere-flake on a glossy floor under two area lights. Mirrors
 // scenes/flake.json (the scene tests compare their patches).
-#include "rb/scene/builtin_scenes.h"
+#include "rb/scene/builtin/builtin_scenes.h"
 
-#include "rb/scene/scene_kit.h"
-#include "rb/scene/sphere_flake.h"
+#include "rb/scene/builtin/scene_kit.h"
+#include "rb/scene/builtin/sphere_flake.h"
 
 namespace rb {
 

@@ -1,14 +1,15 @@
-#include "rb/scene/json_scene.h"
+#include "rb/scene/formats/json_scene.h"
 
 #include "rb/bsdf/materials.h"
-#include "rb/scene/bpt_reader.h"
-#include "rb/scene/json_reader.h"
-#include "rb/scene/obj_import.h"
-#include "rb/scene/ply_import.h"
+#include "rb/scene/formats/bpt_reader.h"
+#include "rb/scene/formats/json_reader.h"
+#include "rb/scene/formats/obj_import.h"
+#include "rb/scene/formats/ply_import.h"
 #include "rb/scene/shapes.h"
-#include "rb/scene/sphere_flake.h"
-#include "rb/scene/terrain.h"
-#include "rb/scene/text_file.h"
+#include "rb/scene/builtin/sphere_flake.h"
+#include "rb/scene/builtin/terrain.h"
+#include "rb/scene/formats/text_file.h"
+#include "rb/core/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,12 +23,6 @@ namespace fs = std::filesystem;
 namespace rb {
 
 namespace {
-
-std::string joinNames(const std::vector<std::string>& names) {
-    std::string s;
-    for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-    return s;
-}
 
 CameraDesc parseCamera(JsonObject o) {
     CameraDesc c;
@@ -78,7 +73,7 @@ void parseConductor(JsonObject& o, MaterialDesc& m) {
     if (hasPreset) {
         m.preset = o.string("preset", std::nullopt);
         const std::optional<ConductorPreset> p = conductorPreset(m.preset);
-        if (!p) o.fail("preset", "unknown conductor preset \"" + m.preset + "\" (valid: " + joinNames(conductorPresetNames()) + ")");
+        if (!p) o.fail("preset", "unknown conductor preset \"" + m.preset + "\" (valid: " + joined(conductorPresetNames()) + ")");
         m.eta = p->eta;
         m.k = p->k;
     } else {
@@ -120,7 +115,7 @@ MaterialDesc parseMaterial(JsonObject o) {
     if (it == table.end()) {
         std::vector<std::string> names;
         for (const auto& e : table) names.push_back(e.first);
-        o.fail("type", "unknown material type \"" + type + "\" (valid: " + joinNames(names) + ")");
+        o.fail("type", "unknown material type \"" + type + "\" (valid: " + joined(names) + ")");
     }
     m.type = it->second.first;
     it->second.second(o, m);
@@ -165,7 +160,7 @@ public:
         const std::string type = o.string("type", std::nullopt);
         static const std::vector<std::string> kTypes = {"mesh", "quad", "box", "sphere", "sphereflake", "terrain", "water"};
         if (std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end())
-            o.fail("type", "unknown object type \"" + type + "\" (valid: " + joinNames(kTypes) + ")");
+            o.fail("type", "unknown object type \"" + type + "\" (valid: " + joined(kTypes) + ")");
         Transform xf;
         if (o.get("transform")) xf = parseTransform(o.object("transform"));
         const std::string name = o.string("name", "");
@@ -269,7 +264,7 @@ private:
         if (auto m = m_desc.findMaterial(name)) return *m;
         std::vector<std::string> names;
         for (const MaterialDesc& m : m_desc.materials) names.push_back(m.name);
-        o.fail(key, "unknown material \"" + name + "\" (defined: " + (names.empty() ? "none" : joinNames(names)) + ")");
+        o.fail(key, "unknown material \"" + name + "\" (defined: " + (names.empty() ? "none" : joined(names)) + ")");
     }
 
     void parseMesh(JsonObject& o, const Transform& xf, const std::string& name) {
@@ -333,7 +328,7 @@ private:
                     computeSmoothNormals(m_desc.meshes[i]);
             for (const auto& [objName, ptr] : perObject)
                 if (std::find(r.objectNames.begin(), r.objectNames.end(), objName) == r.objectNames.end())
-                    m_doc.fail(ptr, "the OBJ has no object \"" + objName + "\" (objects: " + joinNames(r.objectNames) + ")",
+                    m_doc.fail(ptr, "the OBJ has no object \"" + objName + "\" (objects: " + joined(r.objectNames) + ")",
                                /*atKey=*/true);
             if (!name.empty() && r.meshesAdded == 1) m_desc.meshes.back().name = name;
         } catch (const InputError& e) {

@@ -3,7 +3,7 @@
 #include "rb/core/math.h"
 #include "rb/scene/builder.h"
 #include "rb/scene/loader.h"
-#include "rb/scene/ply_reader.h"
+#include "rb/scene/formats/ply_reader.h"
 #include "rb/scene/shapes.h"
 #include "rb/scene/test_files.h"
 

@@ -1,11 +1,11 @@
 // The paper's third test scene [SK98 §7, 59.6k patches]: a fractal island in
 // a glossy, wavy sea, under one of three skies. Mirrors scenes/terrain*.json
 // (the scene tests compare their patches).
-#include "rb/scene/builtin_scenes.h"
+#include "rb/scene/builtin/builtin_scenes.h"
 
 #include "rb/core/check.h"
-#include "rb/scene/scene_kit.h"
-#include "rb/scene/terrain.h"
+#include "rb/scene/builtin/scene_kit.h"
+#include "rb/scene/builtin/terrain.h"
 
 #include <limits>
 

@@ -1,4 +1,4 @@
-#include "rb/scene/ply_import.h"
+#include "rb/scene/formats/ply_import.h"
 
 namespace rb {
 

@@ -1,4 +1,4 @@
-#include "rb/scene/terrain.h"
+#include "rb/scene/builtin/terrain.h"
 
 #include "rb/core/check.h"
 #include "rb/core/math.h"

@@ -1,7 +1,7 @@
 #pragma once
 // PLY mesh -> MeshDesc (one material for the whole mesh).
 
-#include "rb/scene/ply_reader.h"
+#include "rb/scene/formats/ply_reader.h"
 #include "rb/scene/scene_desc.h"
 
 namespace rb {

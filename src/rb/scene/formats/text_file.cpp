@@ -1,4 +1,4 @@
-#include "rb/scene/text_file.h"
+#include "rb/scene/formats/text_file.h"
 
 #include <filesystem>
 #include <fstream>

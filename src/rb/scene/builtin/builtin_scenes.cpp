@@ -1,10 +1,10 @@
-#include "rb/scene/builtin_scenes.h"
+#include "rb/scene/builtin/builtin_scenes.h"
 
 #include "rb/bsdf/materials.h"
 #include "rb/core/check.h"
-#include "rb/scene/cornell_data.h"
+#include "rb/scene/builtin/cornell_data.h"
 #include "rb/scene/loader.h"
-#include "rb/scene/obj_import.h"
+#include "rb/scene/formats/obj_import.h"
 #include "rb/scene/shapes.h"
 
 #include <algorithm>

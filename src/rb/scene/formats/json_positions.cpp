@@ -1,4 +1,4 @@
-#include "rb/scene/json_positions.h"
+#include "rb/scene/formats/json_positions.h"
 
 #include <set>
 

@@ -1,4 +1,4 @@
-#include "rb/scene/bpt_reader.h"
+#include "rb/scene/formats/bpt_reader.h"
 
 #include "rb/core/check.h"
 #include "rb/core/error.h"

@@ -1,4 +1,4 @@
-#include "rb/scene/json_reader.h"
+#include "rb/scene/formats/json_reader.h"
 
 #include <cmath>
 #include <sstream>

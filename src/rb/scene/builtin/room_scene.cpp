@@ -1,12 +1,12 @@
 // The paper's first test scene [SK98 §7, 9519 patches]: a room with the
 // Beethoven bust and the Newell teapot. Mirrors scenes/room.json object for
 // object (the scene tests compare their patches).
-#include "rb/scene/builtin_scenes.h"
+#include "rb/scene/builtin/builtin_scenes.h"
 
-#include "rb/scene/bpt_reader.h"
-#include "rb/scene/ply_import.h"
-#include "rb/scene/room_data.h"
-#include "rb/scene/scene_kit.h"
+#include "rb/scene/formats/bpt_reader.h"
+#include "rb/scene/formats/ply_import.h"
+#include "rb/scene/builtin/room_data.h"
+#include "rb/scene/builtin/scene_kit.h"
 
 namespace rb {
 

@@ -3,10 +3,10 @@
 // built-ins, and parameter errors.
 #include "rb/core/error.h"
 #include "rb/core/math.h"
-#include "rb/scene/builtin_scenes.h"
+#include "rb/scene/builtin/builtin_scenes.h"
 #include "rb/scene/loader.h"
-#include "rb/scene/sphere_flake.h"
-#include "rb/scene/terrain.h"
+#include "rb/scene/builtin/sphere_flake.h"
+#include "rb/scene/builtin/terrain.h"
 #include "rb/scene/test_files.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "rb/scene/obj_import.h"
+#include "rb/scene/formats/obj_import.h"
 
 #include "rb/core/error.h"
 

@@ -1,4 +1,4 @@
-#include "rb/scene/ply_reader.h"
+#include "rb/scene/formats/ply_reader.h"
 
 #include "rb/core/error.h"
 

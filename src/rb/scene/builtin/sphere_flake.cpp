@@ -1,4 +1,4 @@
-#include "rb/scene/sphere_flake.h"
+#include "rb/scene/builtin/sphere_flake.h"
 
 #include "rb/core/check.h"
 #include "rb/core/frame.h"

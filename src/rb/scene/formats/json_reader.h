@@ -6,7 +6,7 @@
 #include "rb/core/error.h"
 #include "rb/core/rgb.h"
 #include "rb/core/vec.h"
-#include "rb/scene/json_positions.h"
+#include "rb/scene/formats/json_positions.h"
 
 #include <nlohmann/json.hpp>
 

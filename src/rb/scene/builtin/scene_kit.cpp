@@ -1,4 +1,4 @@
-#include "rb/scene/scene_kit.h"
+#include "rb/scene/builtin/scene_kit.h"
 
 #include "rb/bsdf/materials.h"
 #include "rb/core/check.h"

@@ -4,7 +4,7 @@
 // column (docs/scene-format.md). The scanner runs only on text nlohmann already accepted,
 // and understands the same // and /* */ comments.
 
-#include "rb/scene/text_file.h"
+#include "rb/scene/formats/text_file.h"
 
 #include <map>
 #include <optional>
