@@ -97,9 +97,9 @@ int main(int argc, char** argv) {
             b.eyeSamplesPerPixel = eyeSamples;
             if (method == "eyedirect") {
                 PatchGeometry g = PatchGeometry::build(scene->patches());
-                g.materials = bundleMaterials(*scene, b);
-                DirectLight direct(*scene, g, b, s.seed);
-                EyeEstimator eye(*scene, g, b, s.seed);
+                g.materials = bundleMaterials(*scene, shadowMaterials(*scene, b));
+                DirectLight direct(*scene, g, shadowMaterials(*scene, b), s.seed);
+                EyeEstimator eye(*scene, g, EyeSampling::from(b), s.seed);
                 PatchIncoming none;
                 none.resize(g.size());
                 std::vector<double> sums(3 * size_t(res) * size_t(res), 0.0);

@@ -7,6 +7,7 @@
 #include "rb/core/check.h"
 #include "rb/core/parameters.h"
 
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <type_traits>
@@ -29,19 +30,24 @@ using OptionTable = std::vector<OptionRow<Options>>;
 template <class Options, class T>
 OptionRow<Options> numberOption(std::string name, T Options::*member, double lo, double hi, std::string doc) {
     static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>);
+    // A float prints at float precision: 0.2, not 0.200000003.
+    const auto show = [member](const Options& o) {
+        if constexpr (std::is_integral_v<T>) return ParameterSpec::text(int64_t(o.*member));
+        else if constexpr (std::is_same_v<T, float>) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.7g", double(o.*member));
+            return std::string(buf);
+        }
+        else return ParameterSpec::text(double(o.*member));
+    };
     ParameterSpec spec{std::move(name), std::is_integral_v<T> ? ParameterType::Int : ParameterType::Float, lo, hi,
-                       {}, ParameterSpec::text(std::is_integral_v<T> ? ParameterValue(int64_t(Options{}.*member))
-                                                                     : ParameterValue(double(Options{}.*member))),
-                       std::move(doc)};
+                       {}, show(Options{}), std::move(doc)};
     return {std::move(spec),
             [member](Options& o, const ParameterValue& v) {
                 if constexpr (std::is_integral_v<T>) o.*member = T(std::get<int64_t>(v));
                 else o.*member = T(std::get<double>(v));
             },
-            [member](const Options& o) {
-                if constexpr (std::is_integral_v<T>) return ParameterSpec::text(int64_t(o.*member));
-                else return ParameterSpec::text(double(o.*member));
-            }};
+            show};
 }
 
 /// A bool member, written on or off.

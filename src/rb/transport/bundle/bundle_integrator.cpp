@@ -29,7 +29,7 @@ public:
     std::vector<const ImageSum*> imageSums() const override { return m_iteration.imageSums(); }
     std::string describe() const override {
         std::ostringstream os;
-        os << m_iteration.options().describe() << " map-resolution=" << m_iteration.mapResolution()
+        os << m_iteration.options().describe() << " map=" << m_iteration.mapResolution()
            << " sequence=" << m_sequenceName << " patches=" << m_iteration.geometry().size()
            << " bytes/patch=" << m_iteration.bytesPerPatch();
         return os.str();

@@ -15,9 +15,8 @@
 namespace rb {
 
 
-std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const BundleOptions& options) {
+std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const std::vector<uint8_t>& shadow) {
     std::vector<BundleMaterial> out;
-    const std::vector<uint8_t> shadow = shadowMaterials(scene, options);
     for (size_t i = 0; i < scene.materials().size(); ++i) {
         const Material& m = scene.materials()[i];
         BundleMaterial b;
@@ -36,9 +35,9 @@ std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const BundleOpti
 
 namespace {
 
-PatchGeometry sceneGeometry(const Scene& scene, const BundleOptions& options) {
+PatchGeometry sceneGeometry(const Scene& scene, const std::vector<uint8_t>& shadowMaterial) {
     PatchGeometry g = PatchGeometry::build(scene.patches());
-    g.materials = bundleMaterials(scene, options);
+    g.materials = bundleMaterials(scene, shadowMaterial);
     return g;
 }
 
@@ -51,14 +50,15 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
       m_weight(transferWeight(options.twoWay)),
       m_mapResolution(options.mapResolution > 0 ? options.mapResolution
                                                 : defaultMapResolution(scene.patches().size())),
-      m_geometry(sceneGeometry(scene, options)),
+      m_shadowMaterial(shadowMaterials(scene, options)),
+      m_geometry(sceneGeometry(scene, m_shadowMaterial)),
       m_directions(directions ? std::move(directions) : std::make_unique<EpochStrataSequence>(
                                                    settings.seed, kEpochStrataPerSide, kEpochStrataStreams)),
       m_rasterRng(settings.seed, streams::kRaster),
       m_engine(options.engine == BundleOptions::Engine::Exact ? makeExactEngine() : makePainterEngine()),
-      m_eye(scene, m_geometry, options, settings.seed) {
+      m_eye(scene, m_geometry, EyeSampling::from(options), settings.seed) {
     if (options.direct == BundleOptions::Direct::Shadow) {
-        m_direct = std::make_unique<DirectLight>(scene, m_geometry, options, settings.seed);
+        m_direct = std::make_unique<DirectLight>(scene, m_geometry, m_shadowMaterial, settings.seed);
         if (!m_direct->active()) m_direct.reset();  // no emitter small enough: the pure method
     }
     if (options.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(scene);

@@ -18,7 +18,7 @@ namespace rb {
 
 /// The scene's materials as the bundle method evaluates them; with
 /// Direct::Shadow the shadow emitters' Le is not transported (BundleMaterial::transported).
-std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const BundleOptions& options);
+std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const std::vector<uint8_t>& shadowMaterial);
 
 class BundleIteration {
 public:
@@ -80,6 +80,7 @@ private:
     BundleOptions m_options;
     float m_weight;
     int m_mapResolution;
+    std::vector<uint8_t> m_shadowMaterial;  ///< shadowMaterials(): before m_geometry, which uses it
     PatchGeometry m_geometry;
     std::unique_ptr<PointSequence> m_directions;
     Rng m_rasterRng;

@@ -9,23 +9,12 @@
 namespace rb {
 
 std::string BundleOptions::describe() const {
+    // Every parameter by its row, so the log names them as the user does.
     std::ostringstream os;
-    os << "bundle: engine=" << (engine == Engine::Exact ? "exact" : "painter")
-       << " transfer=" << (twoWay ? "two-way(w=2pi)" : "one-way(w=4pi)")
-       << " map=" << (mapResolution > 0 ? std::to_string(mapResolution) : std::string("auto"))
-       << " eye=" << (eye == EyeEstimate::Phong ? "phong" : "per-patch")
-       << " gather=" << (gather == Gather::Line ? "line" : "patch");
-    if (gather == Gather::Line)
-        os << " gather-radius=" << gatherRadius << " gather-every=" << gatherEvery << " gather-shrink=" << gatherShrink;
-    os << " eye-samples=" << eyeSamplesPerPixel
-       << " eye-samples-per-iteration="
-       << (eyeSamplesPerIteration > 0 ? std::to_string(eyeSamplesPerIteration) : std::string("all"))
-       << " direct=" << (direct == Direct::Shadow ? "shadow" : "bundle");
-    if (direct == Direct::Shadow)
-        os << " shadow-area-fraction=" << shadowAreaFraction << " eye-direct-every=" << eyeDirectEvery
-           << " average-direct=" << (averageDirect ? "on" : "off");
-    os << " scheme=" << schemeName(scheme);
-    if (scheme == Scheme::DStep) os << " walk-length=" << walkLength;
+    os << "bundle:";
+    for (const auto& row : bundleParameters()) os << " " << row.spec.name << "=" << row.show(*this);
+    os << " eye-samples-per-iteration="
+       << (eyeSamplesPerIteration > 0 ? std::to_string(eyeSamplesPerIteration) : std::string("all"));
     return os.str();
 }
 

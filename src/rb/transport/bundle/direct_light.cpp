@@ -59,9 +59,9 @@ std::vector<uint8_t> shadowMaterials(const Scene& scene, const BundleOptions& op
     return out;
 }
 
-DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options,
+DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, std::vector<uint8_t> shadowMaterial,
                          uint64_t seed)
-    : m_scene(scene), m_geometry(geometry), m_shadowMaterial(shadowMaterials(scene, options)), m_seed(seed) {
+    : m_scene(scene), m_geometry(geometry), m_shadowMaterial(std::move(shadowMaterial)), m_seed(seed) {
     // The sampler sees only the shadow emitters: the others' emission is zeroed
     // in its copy of the materials, so pdfA is 0 on them.
     std::vector<Material> shadow = scene.materials();

@@ -52,7 +52,8 @@ struct DirectAverage {
 /// Which emitters the shadow rays serve, and the two direct-light estimators.
 class DirectLight {
 public:
-    DirectLight(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options, uint64_t seed);
+    /// `shadowMaterial`: shadowMaterials(), computed once by the caller.
+    DirectLight(const Scene& scene, const PatchGeometry& geometry, std::vector<uint8_t> shadowMaterial, uint64_t seed);
 
     /// True when some emitter is served by shadow rays.
     bool active() const { return !m_sampler.empty(); }

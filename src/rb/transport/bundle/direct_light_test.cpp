@@ -34,7 +34,7 @@ void checkEyeDirect(const std::string& sceneName) {
     options.eyeSamplesPerPixel = 16;
     options.eyeSamplesPerIteration = 0;  // all 16 every round
     PatchGeometry geometry = PatchGeometry::build(scene->patches());
-    geometry.materials = bundleMaterials(*scene, options);
+    geometry.materials = bundleMaterials(*scene, shadowMaterials(*scene, options));
     PatchIncoming none;
     none.resize(geometry.size());
 
@@ -44,9 +44,9 @@ void checkEyeDirect(const std::string& sceneName) {
         // A fresh item buffer per batch: its fixed jitter is a quadrature error
         // of each pixel (large where a pixel spans two faces of a block), which
         // only independent buffers put into the standard error.
-        DirectLight direct(*scene, geometry, options, uint64_t(10 + b));
+        DirectLight direct(*scene, geometry, shadowMaterials(*scene, options), uint64_t(10 + b));
         ASSERT_TRUE(direct.active()) << "the Cornell light is small: shadow rays must serve it";
-        EyeEstimator eye(*scene, geometry, options, uint64_t(10 + b));
+        EyeEstimator eye(*scene, geometry, EyeSampling::from(options), uint64_t(10 + b));
         std::vector<double> sums(3 * pixels, 0.0);
         for (int r = 0; r < kRounds; ++r)
             eye.accumulate(none, {0, 0, 1}, kTwoPi, true, r, sums, EyeDirectPass{&direct, r});

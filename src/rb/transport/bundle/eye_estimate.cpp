@@ -21,13 +21,13 @@ constexpr int kRowsPerTask = 4;
 constexpr float kSmoothCos = 0.7f;
 }  // namespace
 
-EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options,
+EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const EyeSampling& sampling,
                            uint64_t seed)
-    : m_scene(scene), m_geometry(geometry), m_options(options),
-      m_items(ItemBuffer::build(scene, std::max(1, options.eyeSamplesPerPixel), seed)) {
+    : m_scene(scene), m_geometry(geometry), m_perPatch(sampling.estimate == BundleOptions::EyeEstimate::PerPatch),
+      m_items(ItemBuffer::build(scene, std::max(1, sampling.samplesPerPixel), seed)) {
     int S = m_items.samplesPerPixel;
-    m_samplesPerIteration = options.eyeSamplesPerIteration <= 0 ? S : std::min(S, options.eyeSamplesPerIteration);
-    if (options.eye == BundleOptions::EyeEstimate::PerPatch) buildCornerNeighbours();
+    m_samplesPerIteration = sampling.samplesPerIteration <= 0 ? S : std::min(S, sampling.samplesPerIteration);
+    if (m_perPatch) buildCornerNeighbours();
 }
 
 size_t EyeEstimator::bytes() const {
@@ -129,7 +129,7 @@ void EyeEstimator::buildCornerNeighbours() {
 
 void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
                               std::vector<double>& sums, const EyeDirectPass& direct, const EyeGatherPass& gather) {
-    const bool perPatch = m_options.eye == BundleOptions::EyeEstimate::PerPatch;
+    const bool perPatch = m_perPatch;
     if (perPatch) computePatchEye(incoming, d, weight, twoWay);
     const int W = m_items.width, H = m_items.height, S = m_items.samplesPerPixel;
     const int k = m_samplesPerIteration;

@@ -38,9 +38,19 @@ struct EyeGatherPass {
     int64_t round = 0;                    ///< gather passes made before this one (its item-buffer samples)
 };
 
+/// What the image estimate takes of BundleOptions: the estimate and its
+/// item-buffer samples (BundleOptions::eye, eyeSamplesPerPixel,
+/// eyeSamplesPerIteration).
+struct EyeSampling {
+    BundleOptions::EyeEstimate estimate = BundleOptions::EyeEstimate::Phong;
+    int samplesPerPixel = 16;
+    int samplesPerIteration = 1;  ///< 0 = all every iteration
+    static EyeSampling from(const BundleOptions& o) { return {o.eye, o.eyeSamplesPerPixel, o.eyeSamplesPerIteration}; }
+};
+
 class EyeEstimator {
 public:
-    EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const BundleOptions& options, uint64_t seed);
+    EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const EyeSampling& sampling, uint64_t seed);
 
     /// Adds this iteration's estimate of every pixel to sums (r, g, b per pixel,
     /// row-major). `round` counts the estimates added before (it picks which
@@ -66,7 +76,7 @@ private:
 
     const Scene& m_scene;
     const PatchGeometry& m_geometry;
-    BundleOptions m_options;
+    bool m_perPatch = false;
     ItemBuffer m_items;
     int m_samplesPerIteration = 1;
     // Per-patch estimate (EyeEstimate::PerPatch).
