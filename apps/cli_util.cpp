@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <unistd.h>
 
 namespace rb::cli {
@@ -87,24 +88,35 @@ void ParameterFlags::add(CLI::App& app) {
     // One flag per name: the run's, then each method's, in table order; a
     // parameter several methods share (scheme, sequence) says so in its help.
     std::vector<std::string> order;
-    std::map<std::string, std::pair<ParameterSpec, std::vector<std::string>>> specs;
+    struct Flag {
+        ParameterSpec spec;
+        std::vector<std::string> owners;
+        std::set<std::string> defaults;
+    };
+    std::map<std::string, Flag> flags;
     for (const auto& row : runParameters()) {
         order.push_back(row.spec.name);
-        specs[row.spec.name] = {row.spec, {}};
+        flags[row.spec.name] = {row.spec, {}, {row.spec.defaultText}};
     }
     for (const Method& m : methods())
         for (const ParameterSpec& spec : m.parameters) {
-            auto [it, fresh] = specs.try_emplace(spec.name, spec, std::vector<std::string>{});
+            auto [it, fresh] = flags.try_emplace(spec.name, Flag{spec, {}, {}});
             if (fresh) order.push_back(spec.name);
-            it->second.second.push_back(m.name);
+            it->second.owners.push_back(m.name);
+            it->second.defaults.insert(spec.defaultText);
         }
     for (const std::string& name : order) {
-        const auto& [spec, owners] = specs.at(name);
-        std::string help = joined(owners);
-        help += (help.empty() ? "" : ": ") + spec.doc;
-        if (!spec.choices.empty()) help += " (" + joined(spec.choices) + ")";
-        if (!spec.defaultText.empty() && owners.size() <= 1) help += " [default " + spec.defaultText + "]";
-        app.add_option("--" + name, m_text[name], help);
+        const Flag& f = flags.at(name);
+        std::string help = joined(f.owners);
+        help += (help.empty() ? "" : ": ") + f.spec.doc;
+        // One default where the methods agree (--sequence's differ: see --help-method).
+        if (f.defaults.size() == 1) help += " [default " + *f.defaults.begin() + "]";
+        const char* type = f.spec.type == ParameterType::Int     ? "INT"
+                           : f.spec.type == ParameterType::Float ? "FLOAT"
+                           : f.spec.type == ParameterType::Bool  ? "on|off"
+                                                                 : "TEXT";
+        app.add_option("--" + name, m_text[name], help)
+            ->type_name(f.spec.choices.empty() ? type : joined(f.spec.choices, "|"));
     }
     app.add_flag("-q,--quiet", quiet, "No progress or log lines on stderr");
     app.add_option_function<std::string>(
