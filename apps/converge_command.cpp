@@ -73,13 +73,9 @@ int ConvergeCommand::run() {
     if (names.empty()) throw InputError("--sequences: give at least one sequence");
     for (const std::string& n : names) makeSequence(n, 0);  // InputError naming the valid ones
     if (!schemes.empty() && parameters.has("scheme")) throw InputError("--schemes: give --scheme or --schemes, not both");
-    const BundleOptions& bundleDefaults = BundleOptions{};
-    const std::string scheme = parameters.has("scheme")
-                                   ? std::get<std::string>(*parameters.read(specNamed(bundleParameters(), "scheme")))
-                                   : schemeName(bundleDefaults.scheme);
-    const int64_t walkLength = parameters.has("walk-length")
-                                   ? std::get<int64_t>(*parameters.read(specNamed(bundleParameters(), "walk-length")))
-                                   : bundleDefaults.walkLength;
+    const SchemeChoice choice = readOptions(schemeParameters(), parameters);
+    const std::string scheme = schemeName(choice.scheme);
+    const int walkLength = choice.walkLength;
     std::vector<std::string> schemeNames = schemes.empty() ? std::vector<std::string>{scheme} : splitList(schemes);
     if (schemeNames.empty()) throw InputError("--schemes: give at least one scheme");
     for (const std::string& s : schemeNames) {

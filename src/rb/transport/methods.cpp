@@ -34,18 +34,15 @@ std::unique_ptr<PointSequence> sequenceFrom(const ParameterSet& p, const RenderS
 
 void asModelled(LoadOptions& o, bool) { o.splitContacts = false; }
 
-/// The light method's iteration schemes: the bundle's rows for the scheme and
-/// D (bundleParameters()), of which a chain of single points takes normal and
-/// dstep: semi-iteration needs the complete radiance, which it never has.
+/// The light method's D (its walkLength): of the iteration schemes a chain of
+/// single points takes normal and dstep; semi-iteration needs the complete
+/// radiance, which it never has.
 int lightWalkLength(const ParameterSet& p) {
-    BundleOptions scheme;
-    for (const auto& row : bundleParameters())
-        if (row.spec.name == "scheme" || row.spec.name == "walk-length")
-            if (std::optional<ParameterValue> v = p.read(row.spec)) row.assign(scheme, *v);
-    if (scheme.scheme == BundleOptions::Scheme::Semi)
+    const SchemeChoice choice = readOptions(schemeParameters(), p);
+    if (choice.scheme == IterationScheme::Semi)
         p.fail("scheme", "semi-iteration is implemented for the bundle method only (a chain of single points "
                          "never has the complete radiance it needs)");
-    return scheme.scheme == BundleOptions::Scheme::DStep ? scheme.walkLength : 1;
+    return choice.scheme == IterationScheme::DStep ? choice.walkLength : 1;
 }
 
 std::vector<Method> makeMethods() {
@@ -71,8 +68,7 @@ std::vector<Method> makeMethods() {
     {
         Method m{"light", "a single ray per iteration (SK98 §4): light tracing with Russian roulette", 200,
                  specsOf(lightParameters()), asModelled, nullptr};
-        for (const auto& row : bundleParameters())
-            if (row.spec.name == "scheme" || row.spec.name == "walk-length") m.parameters.push_back(row.spec);
+        for (const ParameterSpec& spec : specsOf(schemeParameters())) m.parameters.push_back(spec);
         m.parameters.push_back(sequenceSpec("pcg"));
         m.parameters.push_back(kSequenceSeed);
         m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {

@@ -15,7 +15,7 @@ rb_module(NAME bundle
     eye_estimate.cpp
     bundle_iteration.cpp
     bundle_integrator.cpp
-  DEPS rb_scene rb_image TBB::tbb
+  DEPS rb_scene rb_image rb_render TBB::tbb
   TESTS
     visibility_map_test.cpp
     engine_test.cpp

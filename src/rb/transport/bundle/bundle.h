@@ -9,6 +9,7 @@
 
 #include "rb/core/option_table.h"
 #include "rb/render/integrator.h"
+#include "rb/render/iteration_scheme.h"
 #include "rb/render/settings.h"
 #include "rb/sampling/sequence.h"
 #include "rb/scene/loader.h"
@@ -90,7 +91,8 @@ struct BundleOptions {
     ///   every material is diffuse (semi_iteration.h).
     /// DStep: walks of walkLength iterations; Le enters only at a walk's start,
     ///   together with the last bounce of the previous walk [SK98 eq. 23].
-    enum class Scheme { Normal, Semi, DStep } scheme = Scheme::Normal;
+    using Scheme = IterationScheme;
+    Scheme scheme = Scheme::Normal;
     /// D of Scheme::DStep (D = 1 is normal iteration).
     int walkLength = 8;
 
@@ -133,17 +135,12 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         switchOption<O>("average-direct", &O::averageDirect,
                         "direct shadow: diffuse patches send the average of their shadow-ray estimates (on) or "
                         "only this iteration's (off)"),
-        choiceOption<O>("scheme", &O::scheme,
-                        {{"normal", O::Scheme::Normal}, {"semi", O::Scheme::Semi}, {"dstep", O::Scheme::DStep}},
-                        "iteration scheme: normal, semi (diffuse scenes only) or dstep"),
-        numberOption<O>("walk-length", &O::walkLength, 1, 1000000, "D of --scheme dstep"),
+        schemeRow<O>(&O::scheme),
+        walkLengthRow<O>(&O::walkLength),
     };
     return table;
 }
 
-/// "normal", "semi" or "dstep"; InputError naming the valid ones otherwise.
-BundleOptions::Scheme parseScheme(const std::string& name);
-std::string schemeName(BundleOptions::Scheme scheme);
 
 /// N for a scene of `patches` patches: clamp(round(4·√patches), 128, 1024), i.e.
 /// 16 map pixels per patch over the map's square (≈ 512 at 16k patches). The

@@ -18,22 +18,6 @@ std::string BundleOptions::describe() const {
     return os.str();
 }
 
-BundleOptions::Scheme parseScheme(const std::string& name) {
-    if (name == "normal") return BundleOptions::Scheme::Normal;
-    if (name == "semi") return BundleOptions::Scheme::Semi;
-    if (name == "dstep") return BundleOptions::Scheme::DStep;
-    throw ParameterError("scheme", "unknown scheme \"" + name + "\" (available: normal, semi, dstep)");
-}
-
-std::string schemeName(BundleOptions::Scheme scheme) {
-    switch (scheme) {
-        case BundleOptions::Scheme::Normal: return "normal";
-        case BundleOptions::Scheme::Semi: return "semi";
-        case BundleOptions::Scheme::DStep: return "dstep";
-    }
-    return "?";
-}
-
 void prepareBundleScene(LoadOptions& options, bool edgeFractionGiven) {
     options.minimumPatches = kBundleMinimumPatches;
     if (!edgeFractionGiven) options.maxEdgeFraction = float(kBundleMaxEdgeFraction);
