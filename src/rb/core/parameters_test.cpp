@@ -4,6 +4,8 @@
 #include "rb/core/option_table.h"
 #include "rb/core/parameters.h"
 
+#include "rb/testing/errors.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -15,14 +17,7 @@ const ParameterSpec kEvery{"gather-every", ParameterType::Int, 0, 100, {}, "0", 
 const ParameterSpec kEngine{"engine", ParameterType::String, 0, 0, {"exact", "painter"}, "exact", "engine"};
 const ParameterSpec kAverage{"average-direct", ParameterType::Bool, 0, 0, {}, "on", "average"};
 
-std::string messageOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
+using test::inputErrorMessage;
 
 TEST(Parameters, TextFromTheCommandLineIsReadByTheSpecsType) {
     ParameterSet set;
@@ -44,15 +39,15 @@ TEST(Parameters, BadValuesNameTheirOriginAndTheProblem) {
     set.set("gather-every", 3.5, ParameterOrigin::sceneFile(FileLoc{"s.json", 12, 5}));
     set.set("engine", std::string("zbuffer"), ParameterOrigin::keyword());
     set.set("average-direct", std::string("maybe"), ParameterOrigin::commandLine());
-    EXPECT_EQ(messageOf([&] { set.read(kRadius); }), "error: --gather-radius: nan is not a finite number");
-    EXPECT_EQ(messageOf([&] { set.read(kEvery); }), "s.json:12:5: error: render.gather-every: \"3.5\" is not an integer");
-    EXPECT_EQ(messageOf([&] { set.read(kEngine); }),
+    EXPECT_EQ(inputErrorMessage([&] { set.read(kRadius); }), "error: --gather-radius: nan is not a finite number");
+    EXPECT_EQ(inputErrorMessage([&] { set.read(kEvery); }), "s.json:12:5: error: render.gather-every: \"3.5\" is not an integer");
+    EXPECT_EQ(inputErrorMessage([&] { set.read(kEngine); }),
               "error: engine: unknown value \"zbuffer\" (available: exact, painter)");
-    EXPECT_NE(messageOf([&] { set.read(kAverage); }).find("--average-direct: expected on or off"), std::string::npos);
+    EXPECT_NE(inputErrorMessage([&] { set.read(kAverage); }).find("--average-direct: expected on or off"), std::string::npos);
     set.set("gather-every", int64_t(101), ParameterOrigin::keyword());
-    EXPECT_EQ(messageOf([&] { set.read(kEvery); }), "error: gather_every: must be in [0, 100], got 101");
+    EXPECT_EQ(inputErrorMessage([&] { set.read(kEvery); }), "error: gather_every: must be in [0, 100], got 101");
     set.set("gather-every", std::string("99999999999999999999"), ParameterOrigin::commandLine());
-    EXPECT_NE(messageOf([&] { set.read(kEvery); }).find("is not an integer"), std::string::npos);
+    EXPECT_NE(inputErrorMessage([&] { set.read(kEvery); }).find("is not an integer"), std::string::npos);
 }
 
 TEST(Parameters, WhatNobodyReadIsAnErrorAtItsOrigin) {
@@ -61,7 +56,7 @@ TEST(Parameters, WhatNobodyReadIsAnErrorAtItsOrigin) {
     set.set("max-depth", int64_t(3), ParameterOrigin::sceneFile(FileLoc{"s.json", 4, 3}));
     set.read(kRadius);
     auto why = [](const std::string& name) { return name + " is not a parameter of method bundle"; };
-    EXPECT_EQ(messageOf([&] { set.reportUnused(why); }),
+    EXPECT_EQ(inputErrorMessage([&] { set.reportUnused(why); }),
               "s.json:4:3: error: render.max-depth: max-depth is not a parameter of method bundle");
     set.markRead("max-depth");
     EXPECT_NO_THROW(set.reportUnused(why));
@@ -101,7 +96,7 @@ TEST(Parameters, ComponentErrorsMoveToTheOriginOfTheirParameter) {
         throw ParameterError("scheme", "needs a diffuse scene");
     } catch (const ParameterError& e) {
         EXPECT_EQ(std::string(e.what()), "error: scheme: needs a diffuse scene");
-        EXPECT_EQ(messageOf([&] { set.rethrow(e); }), "s.json:9:2: error: render.scheme: needs a diffuse scene");
+        EXPECT_EQ(inputErrorMessage([&] { set.rethrow(e); }), "s.json:9:2: error: render.scheme: needs a diffuse scene");
     }
 }
 

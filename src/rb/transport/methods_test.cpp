@@ -6,6 +6,8 @@
 #include "rb/transport/methods.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 
+#include "rb/testing/errors.h"
+
 #include <gtest/gtest.h>
 
 #include <set>
@@ -13,14 +15,7 @@
 namespace rb {
 namespace {
 
-std::string messageOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
+using test::inputErrorMessage;
 
 std::unique_ptr<Scene> furnace() {
     LoadOptions lo;
@@ -50,7 +45,7 @@ TEST(Methods, AParameterReachesItsMemberAndABadOneFailsAtItsOrigin) {
     RenderSettings r = applyRunParameters(p);
     EXPECT_NE(createIntegrator(*scene, r, p)->describe().find("shadow-area-fraction=1 "), std::string::npos);
     p.set("shadow-area-fraction", 1.5, ParameterOrigin::sceneFile(FileLoc{"s.json", 3, 7}));
-    EXPECT_EQ(messageOf([&] { createIntegrator(*scene, r, p); }),
+    EXPECT_EQ(inputErrorMessage([&] { createIntegrator(*scene, r, p); }),
               "s.json:3:7: error: render.shadow-area-fraction: must be in [0, 1], got 1.5");
 }
 
@@ -58,10 +53,10 @@ TEST(Methods, AParameterOfAnotherMethodNamesItsMethods) {
     auto scene = furnace();
     ParameterSet p;
     p.set("max-depth", std::string("3"), ParameterOrigin::commandLine());
-    EXPECT_EQ(messageOf([&] { createIntegrator(*scene, applyRunParameters(p), p); }),
+    EXPECT_EQ(inputErrorMessage([&] { createIntegrator(*scene, applyRunParameters(p), p); }),
               "error: --max-depth: not a parameter of method bundle (it is one of path)");
     p.set("method", std::string("raytrace"), ParameterOrigin::keyword());
-    EXPECT_NE(messageOf([&] { applyRunParameters(p); }).find("method: unknown method \"raytrace\" (available: bundle"),
+    EXPECT_NE(inputErrorMessage([&] { applyRunParameters(p); }).find("method: unknown method \"raytrace\" (available: bundle"),
               std::string::npos);
 }
 
@@ -71,7 +66,7 @@ TEST(Methods, AComponentsErrorMovesToTheParametersOrigin) {
     auto glossy = loadScene("cornell-glossy", lo);
     ParameterSet p;
     p.set("scheme", std::string("semi"), ParameterOrigin::sceneFile(FileLoc{"g.json", 9, 2}));
-    EXPECT_NE(messageOf([&] { createIntegrator(*glossy, applyRunParameters(p), p); })
+    EXPECT_NE(inputErrorMessage([&] { createIntegrator(*glossy, applyRunParameters(p), p); })
                   .find("g.json:9:2: error: render.scheme: semi-iteration needs"),
               std::string::npos);
 }
