@@ -19,10 +19,12 @@ std::string number(double v) {
 }
 
 std::string rangeText(const ParameterSpec& s) {
+    // An integer's bounds print in full: 4611686018427387904, not 4.6e+18.
+    const auto bound = [&](double v) { return s.type == ParameterType::Int ? std::to_string(int64_t(v)) : number(v); };
     const bool lo = std::isfinite(s.lo), hi = std::isfinite(s.hi);
-    if (lo && hi) return "in [" + number(s.lo) + ", " + number(s.hi) + "]";
-    if (lo) return ">= " + number(s.lo);
-    if (hi) return "<= " + number(s.hi);
+    if (lo && hi) return "in [" + bound(s.lo) + ", " + bound(s.hi) + "]";
+    if (lo) return ">= " + bound(s.lo);
+    if (hi) return "<= " + bound(s.hi);
     return "";
 }
 
