@@ -1,6 +1,7 @@
 // Bad input: every mistake is one InputError line naming the file, the line
 // (and column) where known, and the JSON pointer or OBJ/MTL/PLY item at fault.
 #include "rb/core/error.h"
+#include "rb/scene/formats/json_positions.h"
 #include "rb/scene/loader.h"
 #include "rb/scene/test_files.h"
 
@@ -45,6 +46,28 @@ TEST(SceneErrors, JsonSyntaxErrorHasLineAndColumn) {
     EXPECT_CONTAINS(e.message(), "invalid JSON");
     EXPECT_EQ(e.loc().line, 3);
     EXPECT_EQ(e.loc().col, 34);
+}
+
+// Deep nesting once sent the position scanner into an endless loop (arrays)
+// or gave a bogus duplicate-key error (objects): it is refused at the
+// bracket that goes one level too deep, in a scene and in a side-car camera.
+TEST(SceneErrors, NestingTooDeepIsOneErrorAtItsBracket) {
+    TempDir d("deep");
+    const std::string arrays = d.write("a.json", std::string(514, '[') + std::string(514, ']'));
+    InputError e = loadError(arrays);
+    EXPECT_CONTAINS(e.message(), "nested deeper than 128 levels");
+    EXPECT_EQ(e.loc().line, 1);
+    EXPECT_EQ(e.loc().col, 129);
+    std::string objects;
+    for (int i = 0; i < 600; ++i) objects += "{\"a\": ";
+    objects += "1" + std::string(600, '}');
+    e = loadError(d.write("o.json", objects));
+    EXPECT_CONTAINS(e.message(), "nested deeper than 128 levels");
+    // Brackets inside strings and comments do not count.
+    EXPECT_EQ(JsonPositions::tooDeep("[\"" + std::string(300, '[') + "\" /* " + std::string(300, '{') + " */]"),
+              std::string::npos);
+    EXPECT_EQ(JsonPositions::tooDeep(std::string(128, '[') + std::string(128, ']')), std::string::npos);
+    EXPECT_EQ(JsonPositions::tooDeep(std::string(129, '[')), 128u);
 }
 
 TEST(SceneErrors, InfinityLiteralIsAJsonSyntaxError) {

@@ -56,7 +56,13 @@ private:
     }
 
     void value(const std::string& ptr, int depth) {
-        if (depth > 512 || m_i >= m_t.size()) return;
+        if (m_i >= m_t.size()) return;
+        if (depth > JsonPositions::kMaxDepth) {
+            // JsonDoc refuses such text first (tooDeep); should it get here,
+            // move on past the value so that the caller's loop ends.
+            ++m_i;
+            return;
+        }
         m_values[ptr] = m_i;
         const char c = m_t[m_i];
         if (c == '{') {
@@ -119,6 +125,27 @@ std::optional<TextPos> JsonPositions::key(const std::string& pointer) const {
     auto it = m_keys.find(pointer);
     if (it == m_keys.end()) return std::nullopt;
     return textPosAt(m_text, it->second);
+}
+
+size_t JsonPositions::tooDeep(const std::string& t) {
+    int depth = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+        const char c = t[i];
+        if (c == '"') {
+            for (++i; i < t.size() && t[i] != '"'; ++i)
+                if (t[i] == '\\') ++i;
+        } else if (c == '/' && i + 1 < t.size() && t[i + 1] == '/') {
+            while (i < t.size() && t[i] != '\n') ++i;
+        } else if (c == '/' && i + 1 < t.size() && t[i + 1] == '*') {
+            const size_t e = t.find("*/", i + 2);
+            i = e == std::string::npos ? t.size() : e + 1;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxDepth) return i;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return std::string::npos;
 }
 
 std::string JsonPositions::escape(const std::string& key) {

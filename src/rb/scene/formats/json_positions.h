@@ -1,7 +1,8 @@
 #pragma once
 // Where each value of a JSON text starts, by JSON pointer, so errors about a
 // value (found after nlohmann::json has parsed the text) can name its line and
-// column (docs/scene-format.md). The scanner runs only on text nlohmann already accepted,
+// column (docs/scene-format.md). The scanner runs only on text nlohmann already accepted
+// (and tooDeep() let through),
 // and understands the same // and /* */ comments.
 
 #include "rb/scene/formats/text_file.h"
@@ -25,6 +26,12 @@ public:
 
     /// "/" + key with ~ and / escaped as in RFC 6901.
     static std::string escape(const std::string& key);
+
+    /// No scene nests deeper than this: the parsers and the scanner recurse per level.
+    static constexpr int kMaxDepth = 128;
+    /// Byte offset of the first [ or { of `text` that opens level kMaxDepth + 1
+    /// (outside strings and comments); npos if none. Runs on any text.
+    static size_t tooDeep(const std::string& text);
 
 private:
     std::map<std::string, size_t> m_values, m_keys;   // pointer -> byte offset

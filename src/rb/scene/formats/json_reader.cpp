@@ -7,6 +7,12 @@ namespace rb {
 
 JsonDoc::JsonDoc(std::string path, std::string text)
     : m_path(std::move(path)), m_text(std::move(text)), m_positions("") {
+    // Before nlohmann: its parser and the scanner recurse once per level.
+    if (const size_t at = JsonPositions::tooDeep(m_text); at != std::string::npos) {
+        const TextPos p = textPosAt(m_text, at);
+        throw InputError(FileLoc{m_path, p.line, p.col},
+                         "invalid JSON: nested deeper than " + std::to_string(JsonPositions::kMaxDepth) + " levels");
+    }
     try {
         m_root = nlohmann::json::parse(m_text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
     } catch (const nlohmann::json::parse_error& e) {
