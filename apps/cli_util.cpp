@@ -4,6 +4,7 @@
 #include "rb/scene/formats/scene_formats.h"
 #include "rb/core/text.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -65,10 +66,17 @@ LoadOptions SceneFlags::loadOptions() const {
     }
     o.splitContacts = splitContacts;
     if (!resolution.empty()) {
-        int w = 0, h = 0;
-        char extra = 0;
-        if (std::sscanf(resolution.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0 || w > 16384 ||
-            h > 16384)
+        // Digits only, each side parsed in full: sscanf's %d wrapped 4294967328 to 32.
+        const size_t x = resolution.find('x');
+        const auto side = [&](const std::string& text) {
+            int v = 0;
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+            const bool ok = !text.empty() && ec == std::errc() && end == text.data() + text.size() && v >= 1 && v <= 16384;
+            return ok ? v : 0;
+        };
+        const int w = x == std::string::npos ? 0 : side(resolution.substr(0, x));
+        const int h = x == std::string::npos ? 0 : side(resolution.substr(x + 1));
+        if (w == 0 || h == 0)
             throw InputError("--resolution: \"" + resolution + "\" is not WxH with 1 <= W, H <= 16384");
         o.width = w;
         o.height = h;

@@ -13,6 +13,11 @@
 int main(int argc, char** argv) {
     CLI::App app{"raybundle: physically based global illumination by stochastic iteration"};
     app.require_subcommand(1);
+    // CLI11's own errors in the one-line form of every other error (before the
+    // subcommands, which inherit it).
+    app.failure_message([](const CLI::App*, const CLI::Error& e) {
+        return std::string("raybundle: error: ") + e.what() + "\n";
+    });
     rb::cli::RenderCommand render(app);
     rb::cli::InfoCommand info(app);
     rb::cli::CompareCommand compare(app);

@@ -30,7 +30,8 @@ int RenderCommand::run() {
     requireFinite("--exposure", exposure, -64);
     requireFinite("--write-every-seconds", writeEverySeconds, 0);
     if (writeEveryIterations < 0) throw InputError("--write-every: must be >= 0");
-    if (spp < 0) throw InputError("--spp: must be >= 0");
+    if (app->count("--spp") > 0 && spp < 1) throw InputError("--spp: must be >= 1, got " + std::to_string(spp));
+    if (app->count("--output") > 0 && output.empty()) throw InputError("--output: the file name is empty");
     ParameterSet commandLine = parameterFlags.given();
     if (spp > 0) {
         const ParameterSpec& iterations = specNamed(runParameters(), "iterations");
@@ -44,6 +45,10 @@ int RenderCommand::run() {
     settings.writeEverySeconds = writeEverySeconds;
     const Method& method = findMethod(settings.method);
     if (settings.iterations == 0 && settings.timeSeconds == 0) settings.iterations = method.defaultIterations;
+    // Every iteration burnt in would leave a black image.
+    if (settings.iterations > 0 && settings.burnIn >= settings.iterations)
+        throw InputError("--burn-in: " + std::to_string(settings.burnIn) + " discards all " +
+                         std::to_string(settings.iterations) + " iterations; give more iterations or less burn-in");
 
     std::string sceneName = std::filesystem::path(sceneFlags.scene.substr(0, sceneFlags.scene.find(':'))).stem().string();
     if (output.empty()) output = sceneName + "-" + settings.method + ".exr";

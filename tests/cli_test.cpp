@@ -257,6 +257,30 @@ TEST_F(CliTest, HelpMethodListsTheParametersOfTheMethodTable) {
         EXPECT_NE(text.find(line), std::string::npos) << line << " in\n" << text;
 }
 
+// Issue 17's silent wrap-arounds and defaults, each now one located line.
+TEST_F(CliTest, ValuesThatWrappedOrDefaultedSilentlyAreErrors) {
+    const std::string out = " -q -o " + (dir / "a.exr").string();
+    expectInputError("render furnace --resolution 4294967328x32" + out, {"--resolution", "4294967328x32"});
+    expectInputError("render furnace --iterations 99999999999999999999" + out, {"--iterations", "not an integer"});
+    expectInputError("render furnace --seed -1" + out, {"--seed", "-1"});
+    expectInputError("render furnace --iterations 0" + out, {"--iterations", "got 0"});
+    expectInputError("render furnace --spp 0" + out, {"--spp", "got 0"});
+    expectInputError("render furnace --burn-in 10 --iterations 2" + out, {"--burn-in", "2 iterations"});
+    expectInputError("render furnace:albedo=0.99999999" + out, {"albedo", "below 1"});
+    expectInputError("render furnace -q -o ''", {"--output", "empty"});
+    expectInputError("compare /dev/zero " + (dir / "x.exr").string(), {"/dev/zero", "not a regular file"});
+    expectInputError("compare " + dir.string() + " " + (dir / "x.exr").string(), {"not a regular file"});
+}
+
+TEST_F(CliTest, ParseErrorsAreOneLineWithTheCommonPrefix) {
+    for (const char* args : {"render furnace --frobnicate 3", "render", "render furnace --seed abc"}) {
+        RunResult r = runCli(args);
+        EXPECT_EQ(r.exitCode, 2) << args;
+        EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;
+        EXPECT_EQ(r.err.rfind("raybundle: error: ", 0), 0u) << args << ": " << r.err;
+    }
+}
+
 TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {
     std::string csv = write("t.csv", "method,seconds,rel_l1\na,1,0.5\na,10,0.1\nb,1,0.4\nb,10,0.2\n");
     expectInputError("plot " + csv + " --x seconds --y l1 --group method -o " + (dir / "p.svg").string(),

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -45,6 +46,15 @@ void writePng(const std::string& path, const Film& film, float exposureStops) {
 namespace {
 
 std::vector<char> readAllBytes(const std::string& path) {
+    // A directory made the stream fail late, and /dev/zero read until memory
+    // ran out: only regular files, of a size an image can have.
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+        throw InputError(FileLoc{path}, "cannot open image: not a regular file");
+    constexpr std::uintmax_t kMaxBytes = std::uintmax_t(4) << 30;  // 4 GiB: beyond any 16384² float RGBA EXR
+    if (std::filesystem::is_regular_file(st) && std::filesystem::file_size(path, ec) > kMaxBytes)
+        throw InputError(FileLoc{path}, "cannot open image: larger than 4 GiB");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(FileLoc{path}, std::string("cannot open image: ") + std::strerror(errno));
     std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

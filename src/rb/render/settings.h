@@ -34,8 +34,8 @@ inline const OptionTable<RenderSettings>& runParameters() {
     using O = RenderSettings;
     static const OptionTable<O> table = {
         textOption<O>("method", &O::method, "rendering method (raybundle render --help-method NAME lists its parameters)"),
-        numberOption<O>("iterations", &O::iterations, 0, 0x1p62,
-                        "iterations to run (samples per pixel for path; 0 = the method's default)"),
+        numberOption<O>("iterations", &O::iterations, 1, 0x1p62,
+                        "iterations to run (samples per pixel for path; not given: the method's default)"),
         numberOption<O>("time", &O::timeSeconds, 0, 1e9, "stop after this many seconds"),
         numberOption<O>("seed", &O::seed, 0, 0x1p62, "random seed; the same seed and thread count give the same image"),
         numberOption<O>("threads", &O::threads, 0, 4096, "worker threads (0 = all cores)"),

@@ -84,7 +84,9 @@ SceneDesc furnaceFromParams(const std::string& spec, const std::map<std::string,
         const double x = parseValue(spec, key, value);
         if (key == "albedo") {
             if (x < 0) throw InputError(FileLoc{spec}, "albedo: " + value + " is negative");
-            if (x >= 1) throw InputError(FileLoc{spec}, "albedo: " + value + " must be below 1 (L = Le/(1-albedo))");
+            // Checked as the float it becomes: 0.99999999 rounds to 1.
+            if (float(x) >= 1.0f)
+                throw InputError(FileLoc{spec}, "albedo: " + value + " must be below 1 (L = Le/(1-albedo))");
             p.albedo = float(x);
         } else if (key == "emission") {
             if (x < 0) throw InputError(FileLoc{spec}, "emission: " + value + " is negative");
