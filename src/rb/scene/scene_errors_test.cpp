@@ -224,6 +224,28 @@ TEST(SceneErrors, DuplicateKey) {
     EXPECT_EQ(e.loc().line, 5);
 }
 
+// Finite as a double, infinite as a float: these aborted an internal check
+// (phong exponent, ior, MTL Ns) or reached the pixels as inf (emission).
+TEST(SceneErrors, NumbersBeyondTheFloatRangeAreInputErrors) {
+    TempDir d("float");
+    InputError e = loadError(d.write("p.json", sceneWithMaterials(
+                                                   R"({ "name": "m", "type": "phong", "kd": 0.5, "ks": 0.3, "exponent": 3.5e38 })")));
+    EXPECT_CONTAINS(e.message(), "/materials/0/exponent: 3.5e+38 is beyond the float range");
+    EXPECT_EQ(e.loc().line, 4);
+    e = loadError(d.write("i.json", sceneWithMaterials(R"({ "name": "m", "type": "dielectric", "ior": 1e300 })")));
+    EXPECT_CONTAINS(e.message(), "/materials/0/ior");
+    EXPECT_CONTAINS(e.message(), "beyond the float range");
+    d.write("n.mtl", "newmtl shiny\nKd 0.5 0.5 0.5\nKs 0.2 0.2 0.2\nNs 1e39\n");
+    e = loadError(d.write("n.obj", "mtllib n.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"));
+    EXPECT_EQ(e.loc().line, 4);
+    EXPECT_CONTAINS(e.message(), "Ns: \"1e39\" is not a finite number");
+    e = loadError(d.write("v.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"));
+    EXPECT_EQ(e.loc().line, 2);
+    EXPECT_CONTAINS(e.message(), "is not a finite number");
+    e = loadError("furnace:emission=1e39");
+    EXPECT_CONTAINS(e.message(), "emission");
+}
+
 TEST(SceneErrors, ObjFaceIndexOutOfRangeReportsTheObjLine) {
     TempDir d("objidx");
     const std::string obj = d.write("m.obj", "# a triangle\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n");

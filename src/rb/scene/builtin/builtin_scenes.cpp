@@ -73,8 +73,8 @@ std::map<std::string, std::string> parseParams(const std::string& spec, const st
 double parseValue(const std::string& spec, const std::string& key, const std::string& v) {
     double x = 0;
     const auto [e, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (ec != std::errc() || e != v.data() + v.size() || !std::isfinite(x))
-        throw InputError(FileLoc{spec}, key + ": \"" + v + "\" is not a finite number");
+    if (ec != std::errc() || e != v.data() + v.size() || !std::isfinite(float(x)))
+        throw InputError(FileLoc{spec}, key + ": \"" + v + "\" is not a finite number (as a float)");
     return x;
 }
 

@@ -75,6 +75,10 @@ double checkedNumber(const JsonDoc& doc, const std::string& pointer, const nlohm
     const double x = v.get<double>();
     if (!std::isfinite(x)) doc.fail(pointer, describeJson(v) + " is not a finite number");
     const std::string s = describeJson(v);
+    // Every number becomes a float: 1e39 would be infinite there, and abort an
+    // internal check or give inf pixels.
+    if (std::fabs(x) > double(std::numeric_limits<float>::max()))
+        doc.fail(pointer, s + " is beyond the float range (about 3.4e38)");
     if (r.loOpen ? !(x > r.lo) : !(x >= r.lo)) {
         if (r.lo == 0) doc.fail(pointer, s + (r.loOpen ? " must be positive" : " is negative"));
         doc.fail(pointer, s + " is below " + (r.loOpen ? "or equal to " : "") + fmt(r.lo));

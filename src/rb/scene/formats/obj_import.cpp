@@ -49,7 +49,8 @@ std::optional<double> parseNumber(const std::string& s) {
     const char* b = s.data();
     if (!s.empty() && s[0] == '+') ++b;
     const auto [e, ec] = std::from_chars(b, s.data() + s.size(), v);
-    if (ec != std::errc() || e != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+    // Finite as the float it becomes, too (Ns 1e39 aborted an internal check).
+    if (ec != std::errc() || e != s.data() + s.size() || !std::isfinite(float(v))) return std::nullopt;
     return v;
 }
 
