@@ -4,6 +4,7 @@
 #include "rb/scene/builder.h"
 #include "rb/scene/loader.h"
 #include "rb/scene/formats/ply_reader.h"
+#include "rb/scene/formats/text_file.h"
 #include "rb/scene/shapes.h"
 #include "rb/scene/test_files.h"
 
@@ -40,6 +41,25 @@ void appendFloat(std::string& s, float f) {
 }
 
 }  // namespace
+
+// The line index (one pass, then a binary search per lookup) agrees with a
+// plain scan at every offset, the ends and an empty text included.
+TEST(TextPositions, LineIndexAgreesWithAScanAtEveryOffset) {
+    for (const std::string& text : {std::string(""), std::string("\n"), std::string("ab\ncd\n\nxyz"),
+                                   std::string("{\n  \"a\": [1,\n 2]\n}")}) {
+        const LineIndex index(text);
+        TextPos scan;
+        for (size_t offset = 0; offset <= text.size() + 2; ++offset) {
+            const TextPos p = index.at(offset);
+            EXPECT_EQ(p.line, scan.line) << offset << " in " << text;
+            EXPECT_EQ(p.col, scan.col) << offset << " in " << text;
+            if (offset < text.size()) {
+                if (text[offset] == '\n') scan = {scan.line + 1, 1};
+                else ++scan.col;
+            }
+        }
+    }
+}
 
 TEST(JsonScene, CornellJsonEqualsTheBuiltin) {
     auto json = loadScene(kSourceDir + "/scenes/cornell.json");

@@ -111,20 +111,20 @@ private:
 
 }  // namespace
 
-JsonPositions::JsonPositions(const std::string& text) : m_text(text) {
+JsonPositions::JsonPositions(const std::string& text) : m_text(text), m_lines(m_text) {
     Scanner(m_text, m_values, m_keys, m_duplicates).run();
 }
 
 std::optional<TextPos> JsonPositions::value(const std::string& pointer) const {
     auto it = m_values.find(pointer);
     if (it == m_values.end()) return std::nullopt;
-    return textPosAt(m_text, it->second);
+    return m_lines.at(it->second);
 }
 
 std::optional<TextPos> JsonPositions::key(const std::string& pointer) const {
     auto it = m_keys.find(pointer);
     if (it == m_keys.end()) return std::nullopt;
-    return textPosAt(m_text, it->second);
+    return m_lines.at(it->second);
 }
 
 size_t JsonPositions::tooDeep(const std::string& t) {

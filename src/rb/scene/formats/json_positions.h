@@ -37,6 +37,7 @@ private:
     std::map<std::string, size_t> m_values, m_keys;   // pointer -> byte offset
     std::vector<std::string> m_duplicates;
     std::string m_text;
+    LineIndex m_lines;
 };
 
 }  // namespace rb

@@ -17,6 +17,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <unordered_map>
 
 namespace fs = std::filesystem;
 
@@ -154,7 +155,10 @@ Transform parseTransform(JsonObject o) {
 
 class ObjectParser {
 public:
-    ObjectParser(const JsonDoc& doc, SceneDesc& desc) : m_doc(doc), m_desc(desc) {}
+    /// `materialIndex`: name -> index of desc.materials (a lookup per object,
+    /// not a scan: loading stays linear in the material count).
+    ObjectParser(const JsonDoc& doc, SceneDesc& desc, const std::unordered_map<std::string, uint32_t>& materialIndex)
+        : m_doc(doc), m_desc(desc), m_materialIndex(materialIndex) {}
 
     void parse(JsonObject o) {
         const std::string type = o.string("type", std::nullopt);
@@ -261,7 +265,8 @@ private:
     }
 
     uint32_t lookup(JsonObject& o, const std::string& key, const std::string& name) {
-        if (auto m = m_desc.findMaterial(name)) return *m;
+        if (auto it = m_materialIndex.find(name); it != m_materialIndex.end()) return it->second;
+        if (auto m = m_desc.findMaterial(name)) return *m;  // one an earlier mesh's MTL added
         std::vector<std::string> names;
         for (const MaterialDesc& m : m_desc.materials) names.push_back(m.name);
         o.fail(key, "unknown material \"" + name + "\" (defined: " + (names.empty() ? "none" : joined(names)) + ")");
@@ -340,6 +345,7 @@ private:
 
     const JsonDoc& m_doc;
     SceneDesc& m_desc;
+    const std::unordered_map<std::string, uint32_t>& m_materialIndex;
 };
 
 SceneRenderHints parseRender(JsonObject o) {
@@ -365,19 +371,21 @@ SceneDesc parseJsonScene(const std::string& path, const std::string& text) {
     root.string("description", "");
     if (!root.has("camera")) doc.fail("", "missing required key \"camera\" (a JSON scene needs a camera)");
     d.camera = parseCamera(root.object("camera"));
+    std::unordered_map<std::string, uint32_t> materialIndex;
     if (const nlohmann::json* mats = root.get("materials")) {
         if (!mats->is_array()) root.fail("materials", "expected an array of materials, got " + describeJson(*mats));
         for (size_t i = 0; i < mats->size(); ++i) {
             const std::string ptr = root.pointerOf("materials") + "/" + std::to_string(i);
             MaterialDesc m = parseMaterial(JsonObject(doc, (*mats)[i], ptr));
-            if (d.findMaterial(m.name)) doc.fail(ptr + "/name", "material \"" + m.name + "\" is defined twice");
+            if (!materialIndex.emplace(m.name, uint32_t(d.materials.size())).second)
+                doc.fail(ptr + "/name", "material \"" + m.name + "\" is defined twice");
             d.materials.push_back(std::move(m));
         }
     }
     const nlohmann::json& objs = root.require("objects");
     if (!objs.is_array()) root.fail("objects", "expected an array of objects, got " + describeJson(objs));
     if (objs.empty()) root.fail("objects", "scene is empty: no objects");
-    ObjectParser objects(doc, d);
+    ObjectParser objects(doc, d, materialIndex);
     for (size_t i = 0; i < objs.size(); ++i)
         objects.parse(JsonObject(doc, objs[i], root.pointerOf("objects") + "/" + std::to_string(i)));
     d.environment = root.color("environment", Rgb(0.0f));

@@ -1,5 +1,7 @@
 #include "rb/scene/formats/text_file.h"
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,18 +19,18 @@ std::optional<std::string> readWholeFile(const std::string& path) {
     return ss.str();
 }
 
-TextPos textPosAt(const std::string& text, size_t offset) {
-    TextPos p;
-    const size_t end = std::min(offset, text.size());
-    for (size_t i = 0; i < end; ++i) {
-        if (text[i] == '\n') {
-            ++p.line;
-            p.col = 1;
-        } else {
-            ++p.col;
-        }
-    }
-    return p;
+TextPos textPosAt(const std::string& text, size_t offset) { return LineIndex(text).at(offset); }
+
+LineIndex::LineIndex(const std::string& text) : m_starts{0}, m_size(text.size()) {
+    for (size_t i = 0; i < text.size(); ++i)
+        if (text[i] == '\n') m_starts.push_back(i + 1);
+}
+
+TextPos LineIndex::at(size_t offset) const {
+    offset = std::min(offset, m_size);
+    // The last line start at or before offset.
+    const auto it = std::upper_bound(m_starts.begin(), m_starts.end(), offset) - 1;
+    return {int(it - m_starts.begin()) + 1, int(offset - *it) + 1};
 }
 
 }  // namespace rb

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace rb {
 
@@ -15,5 +16,19 @@ struct TextPos {
     int col = 1;
 };
 TextPos textPosAt(const std::string& text, size_t offset);
+
+/// The same for many offsets of one text: the line starts, found once, then a
+/// binary search per offset. (A scan per lookup made loading quadratic in
+/// the number of materials: 32k took 11.8 s.)
+class LineIndex {
+public:
+    LineIndex() = default;
+    explicit LineIndex(const std::string& text);
+    TextPos at(size_t offset) const;
+
+private:
+    std::vector<size_t> m_starts;  ///< byte offset of each line's first byte
+    size_t m_size = 0;
+};
 
 }  // namespace rb
