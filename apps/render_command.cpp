@@ -2,10 +2,12 @@
 
 #include "rb/core/error.h"
 #include "rb/image/image_io.h"
+#include "rb/render/interrupt.h"
 #include "rb/render/render_loop.h"
 
 #include <tbb/global_control.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -71,7 +73,19 @@ int RenderCommand::run() {
         writeExr(output, image);
         if (!png.empty()) writePng(png, image, float(exposure));
     };
+    const InterruptGuard interrupts;
     RenderStats stats = runProgressive(*integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); });
+    if (stats.signal != 0) {
+        // Stopped between iterations: with progressive output the image so far
+        // is as valid as any progressive write; without, nothing is written.
+        const bool progressive = settings.writeEveryIterations > 0 || settings.writeEverySeconds > 0;
+        if (progressive) writeOutputs(integrator->image());
+        std::fprintf(stderr, "raybundle: interrupted by %s after %lld %s; %s\n",
+                     stats.signal == SIGINT ? "SIGINT" : "SIGTERM", (long long)stats.iterations,
+                     integrator->unitName().c_str(),
+                     progressive ? ("wrote " + output).c_str() : "nothing written (--write-every-seconds keeps partial images)");
+        return 128 + stats.signal;
+    }
     Film image = integrator->image();
     writeOutputs(image);
     if (!settings.quiet)

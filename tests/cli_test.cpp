@@ -281,6 +281,35 @@ TEST_F(CliTest, ParseErrorsAreOneLineWithTheCommonPrefix) {
     }
 }
 
+// SIGINT or SIGTERM ends the run between iterations: exit 128 + signal, the
+// image so far when progressive output was asked for, and no temporary file
+// (a progressive write interrupted by SIGINT used to leave one).
+TEST_F(CliTest, InterruptStopsBetweenIterationsAndLeavesNoTemporaryFile) {
+    for (const char* signal : {"INT", "TERM"}) {
+        for (const bool progressive : {true, false}) {
+            fs::remove_all(dir);
+            fs::create_directories(dir);
+            const std::string out = (dir / "a.exr").string(), err = (fs::temp_directory_path() / "rb_int_err").string();
+            // The signal goes after the log line that precedes the render loop
+            // (a signal during loading is not caught: the default action).
+            const std::string cmd = std::string(RB_CLI_PATH) + " render cornell --method path --resolution 32x32 --time 60" +
+                                    (progressive ? " --write-every-seconds 0.05" : "") + " -o " + out + " 2>" + err +
+                                    " & pid=$!; for i in $(seq 300); do grep -q \"path tracer\" " + err +
+                                    " && break; sleep 0.1; done; sleep 0.5; kill -" + signal +
+                                    " $pid; wait $pid; exit $?";
+            const int status = std::system(("sh -c '" + cmd + "'").c_str());
+            ASSERT_TRUE(WIFEXITED(status));
+            EXPECT_EQ(WEXITSTATUS(status), std::string(signal) == "INT" ? 130 : 143) << signal;
+            EXPECT_EQ(fs::exists(out), progressive) << signal << " progressive " << progressive;
+            if (progressive) {
+                EXPECT_GT(rb::readImage(out).width(), 0);
+            }
+            for (const auto& e : fs::directory_iterator(dir))
+                EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+        }
+    }
+}
+
 TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {
     std::string csv = write("t.csv", "method,seconds,rel_l1\na,1,0.5\na,10,0.1\nb,1,0.4\nb,10,0.2\n");
     expectInputError("plot " + csv + " --x seconds --y l1 --group method -o " + (dir / "p.svg").string(),

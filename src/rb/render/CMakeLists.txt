@@ -1,4 +1,4 @@
 rb_module(NAME render
-  SOURCES settings.cpp progress.cpp render_loop.cpp iteration_scheme.cpp
+  SOURCES settings.cpp progress.cpp render_loop.cpp iteration_scheme.cpp interrupt.cpp
   DEPS rb_image rb_core
   TESTS render_test.cpp)

@@ -1,5 +1,6 @@
 #include "rb/render/render_loop.h"
 
+#include "rb/render/interrupt.h"
 #include "rb/render/progress.h"
 
 #include <chrono>
@@ -16,11 +17,13 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
                       !settings.quiet && stderrIsTerminal());
     double lastWrite = 0;
     int64_t done = 0;
+    int signal = 0;
     // At least one iteration, so a tiny --time still produces an image.
     while (true) {
         integrator.iterate(done);
         ++done;
         progress.update(done);
+        if ((signal = interruptSignal()) != 0) break;
         if (settings.iterations > 0 && done >= settings.iterations) break;
         if (settings.timeSeconds > 0 && elapsed() >= settings.timeSeconds) break;
         if (settings.iterations <= 0 && settings.timeSeconds <= 0) break;
@@ -34,7 +37,7 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
         }
     }
     progress.finish(done);
-    return {done, elapsed()};
+    return {done, elapsed(), signal};
 }
 
 }  // namespace rb

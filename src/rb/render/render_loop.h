@@ -12,10 +12,13 @@ namespace rb {
 struct RenderStats {
     int64_t iterations = 0;
     double seconds = 0;
+    int signal = 0;  ///< SIGINT or SIGTERM that stopped the run early (interrupt.h), else 0
 };
 
 /// `checkpoint(image, iterationsDone)` is called every writeEvery* and never
 /// for the final image, which the caller takes from integrator.image().
+/// Under an InterruptGuard, a SIGINT or SIGTERM ends the run after the
+/// iteration in progress (RenderStats::signal).
 RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
                            const std::function<void(const Film&, int64_t)>& checkpoint = {});
 
