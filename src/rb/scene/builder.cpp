@@ -43,6 +43,16 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
     const std::vector<InputTriangle> tris = triangulate(desc);
     const FileLoc where{desc.source.empty() ? desc.name : desc.source};
     if (tris.empty()) throw InputError(where, "scene is empty: no (non-degenerate) triangles");
+    // Areas and squared distances are floats: beyond ~1e15 units they overflow
+    // (a scale of 1e30 gave NaN pixels), so say so instead of rendering it.
+    constexpr float kMaxCoordinate = 1e15f;
+    for (const InputTriangle& t : tris)
+        for (const Vec3& p : t.p)
+            for (int a = 0; a < 3; ++a)
+                if (!(std::fabs(p[a]) <= kMaxCoordinate))
+                    throw InputError(where, "object \"" + desc.meshes.at(t.object).name +
+                                                "\" reaches beyond 1e15 scene units after its transform; scale the "
+                                                "scene down");
 
     float maxEdge = options.maxPatchEdge > 0 ? options.maxPatchEdge : 0.0f;
     int target = options.targetPatches;

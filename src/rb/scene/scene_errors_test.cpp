@@ -246,6 +246,17 @@ TEST(SceneErrors, NumbersBeyondTheFloatRangeAreInputErrors) {
     EXPECT_CONTAINS(e.message(), "emission");
 }
 
+// A scale of 1e30 is a float, but areas and squared distances overflow: it
+// gave NaN pixels. The object is named instead.
+TEST(SceneErrors, ObjectsBeyondTheFloatGeometryRangeAreNamed) {
+    TempDir d("huge");
+    const std::string f = d.write("h.json", R"({ "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0]},
+  "materials": [{"name": "m", "type": "lambert", "reflectance": 0.5}],
+  "objects": [{"type": "quad", "material": "m"},
+              {"name": "wall", "type": "quad", "material": "m", "transform": {"scale": 1e30}}] })");
+    EXPECT_CONTAINS(loadError(f).message(), "object \"wall\" reaches beyond 1e15 scene units");
+}
+
 TEST(SceneErrors, ObjFaceIndexOutOfRangeReportsTheObjLine) {
     TempDir d("objidx");
     const std::string obj = d.write("m.obj", "# a triangle\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n");
@@ -413,4 +424,18 @@ TEST(SceneErrors, BezierBadTokenAndDegree) {
     const InputError g = loadError(d.write("b.bpt", "1\n2 3\n"));
     EXPECT_EQ(g.loc().line, 2);
     EXPECT_CONTAINS(g.message(), "only bicubic");
+}
+
+// A file that declares 1 patch but holds 2 used to lose the second in silence.
+TEST(SceneErrors, BezierDataBeyondTheDeclaredPatchesIsAnError) {
+    TempDir d("bpt2");
+    std::string patch = "3 3\n";
+    for (int i = 0; i < 16; ++i) patch += std::to_string(i % 4) + " " + std::to_string(i / 4) + " 0\n";
+    const InputError e = loadError(d.write("two.bpt", "1\n" + patch + patch));
+    EXPECT_EQ(e.loc().line, 19);
+    EXPECT_EQ(e.loc().col, 1);
+    EXPECT_CONTAINS(e.message(), "more data after the 1 patches");
+    EXPECT_NO_THROW(loadScene(d.write("one.bpt", "1\n" + patch + "# trailing comment\n")));
+    const InputError f = loadError(d.write("big.bpt", "1\n3 3\n1e39 0 0\n"));
+    EXPECT_CONTAINS(f.message(), "\"1e39\" is not a finite number");
 }

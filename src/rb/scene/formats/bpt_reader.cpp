@@ -28,11 +28,18 @@ public:
         const char* b = m_text.data() + start;
         if (*b == '+') ++b;
         const auto [e, ec] = std::from_chars(b, m_text.data() + m_pos, v);
-        if (ec != std::errc() || e != m_text.data() + m_pos || !std::isfinite(v))
+        if (ec != std::errc() || e != m_text.data() + m_pos || !std::isfinite(float(v)))
             throw InputError(loc(), "\"" + m_text.substr(start, m_pos - start) + "\" is not a finite number (" + what + ")");
         return v;
     }
     FileLoc loc() const { return FileLoc{m_label, m_lastLine, m_lastCol}; }
+    /// True when another number follows (comments and space skipped).
+    bool more() {
+        skip();
+        return m_pos < m_text.size();
+    }
+    /// Where the next number starts (after more()).
+    FileLoc here() const { return FileLoc{m_label, m_line, int(m_pos - m_lineStart) + 1}; }
 
 private:
     void skip() {
@@ -138,6 +145,10 @@ MeshDesc parseBpt(const std::string& label, const std::string& text, uint32_t ma
                 mesh.faces.push_back(std::move(f));
             }
     }
+    // A second patch after a count of 1 used to be dropped without a word.
+    if (tok.more())
+        throw InputError(tok.here(), "more data after the " + std::to_string(int(count)) +
+                                         " patches the file declares (is the count wrong?)");
     return mesh;
 }
 
