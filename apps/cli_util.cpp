@@ -64,7 +64,6 @@ LoadOptions SceneFlags::loadOptions() const {
         if (!(maxEdgeFraction <= 1)) throw InputError("--max-edge-fraction: must be in [0, 1]");
         o.maxEdgeFraction = float(maxEdgeFraction);
     }
-    o.splitContacts = splitContacts;
     if (!resolution.empty()) {
         // Digits only, each side parsed in full: sscanf's %d wrapped 4294967328 to 32.
         const size_t x = resolution.find('x');
@@ -119,12 +118,7 @@ void ParameterFlags::add(CLI::App& app) {
         help += (help.empty() ? "" : ": ") + f.spec.doc;
         // One default where the methods agree (--sequence's differ: see --help-method).
         if (f.defaults.size() == 1) help += " [default " + *f.defaults.begin() + "]";
-        const char* type = f.spec.type == ParameterType::Int     ? "INT"
-                           : f.spec.type == ParameterType::Float ? "FLOAT"
-                           : f.spec.type == ParameterType::Bool  ? "on|off"
-                                                                 : "TEXT";
-        app.add_option("--" + name, m_text[name], help)
-            ->type_name(f.spec.choices.empty() ? type : joined(f.spec.choices, "|"));
+        app.add_option("--" + name, m_text[name], help)->type_name(f.spec.valueName());
     }
     app.add_flag("-q,--quiet", quiet, "No progress or log lines on stderr");
     app.add_option_function<std::string>(

@@ -13,9 +13,7 @@ InfoCommand::InfoCommand(CLI::App& parent) {
 
 int InfoCommand::run() {
     // As modelled, like --patches: the render's log line names what a method refines to.
-    LoadOptions options = sceneFlags.loadOptions();
-    options.splitContacts = false;
-    auto scene = loadScene(sceneFlags.scene, options);
+    auto scene = loadScene(sceneFlags.scene, sceneFlags.loadOptions());
     std::fputs(describeScene(*scene).c_str(), stdout);
     return 0;
 }

@@ -252,7 +252,7 @@ TEST_F(CliTest, HelpMethodListsTheParametersOfTheMethodTable) {
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     std::ifstream in(listing);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    for (const char* line : {"--gather-radius VALUE (default 0.5)", "--engine exact|painter (default exact)",
+    for (const char* line : {"--gather-radius FLOAT (default 0.5)", "--engine exact|painter (default exact)",
                              "--average-direct on|off (default on)", "--sequence ", "(default strata)"})
         EXPECT_NE(text.find(line), std::string::npos) << line << " in\n" << text;
 }
@@ -289,7 +289,7 @@ TEST_F(CliTest, InterruptStopsBetweenIterationsAndLeavesNoTemporaryFile) {
         for (const bool progressive : {true, false}) {
             fs::remove_all(dir);
             fs::create_directories(dir);
-            const std::string out = (dir / "a.exr").string(), err = (fs::temp_directory_path() / "rb_int_err").string();
+            const std::string out = (dir / "a.exr").string(), err = (dir / "err.txt").string();
             // The signal goes after the log line that precedes the render loop
             // (a signal during loading is not caught: the default action).
             const std::string cmd = std::string(RB_CLI_PATH) + " render cornell --method path --resolution 32x32 --time 60" +

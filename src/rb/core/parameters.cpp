@@ -59,6 +59,17 @@ std::string ParameterOrigin::field(const std::string& name) const {
     return name;
 }
 
+std::string ParameterSpec::valueName() const {
+    if (!choices.empty()) return joined(choices, "|");
+    switch (type) {
+        case ParameterType::Int: return "INT";
+        case ParameterType::Float: return "FLOAT";
+        case ParameterType::Bool: return "on|off";
+        case ParameterType::String: return "TEXT";
+    }
+    return "TEXT";
+}
+
 std::string ParameterSpec::text(const ParameterValue& v) {
     if (const auto* b = std::get_if<bool>(&v)) return *b ? "on" : "off";
     if (const auto* i = std::get_if<int64_t>(&v)) return std::to_string(*i);
@@ -112,15 +123,18 @@ std::optional<ParameterValue> ParameterSet::read(const ParameterSpec& spec) cons
             fail(spec.name, "expected on or off, got \"" + given + "\"");
         }
         case ParameterType::Int: {
-            std::optional<double> d = asNumber(v);
             int64_t i = 0;
-            const bool integral = d && std::isfinite(*d) && std::floor(*d) == *d && std::fabs(*d) < 0x1p62;
-            if (integral) i = int64_t(*d);
-            if (const auto* exact = std::get_if<int64_t>(&v)) i = *exact;  // beyond 2^53 too
-            if (const auto* s = std::get_if<std::string>(&v); s && integral) {
-                // Text must be the integer itself: "3" and not "3.0" or "0x3".
-                auto [end, ec] = std::from_chars(s->data(), s->data() + s->size(), i);
-                if (ec != std::errc() || end != s->data() + s->size()) fail(spec.name, "\"" + given + "\" is not an integer");
+            bool integral = false;
+            if (const auto* exact = std::get_if<int64_t>(&v)) {
+                i = *exact;
+                integral = true;
+            } else if (const auto* d = std::get_if<double>(&v)) {
+                integral = std::isfinite(*d) && std::floor(*d) == *d && std::fabs(*d) < 0x1p62;
+                if (integral) i = int64_t(*d);
+            } else if (const auto* s = std::get_if<std::string>(&v)) {
+                // The text must be the integer itself: "3", not "3.0", "0x3" or "1e9".
+                const auto [end, ec] = std::from_chars(s->data(), s->data() + s->size(), i);
+                integral = !s->empty() && ec == std::errc() && end == s->data() + s->size();
             }
             if (!integral) fail(spec.name, "\"" + given + "\" is not an integer");
             if (double(i) < spec.lo || double(i) > spec.hi) fail(spec.name, "must be " + rangeText(spec) + ", got " + given);
@@ -162,13 +176,19 @@ ParameterSet ParameterSet::fromJson(const nlohmann::json& object, const Paramete
     ParameterSet set;
     if (!object.is_object()) throw InputError(origin.loc, "parameters: expected a JSON object");
     for (const auto& [name, v] : object.items()) {
-        if (v.is_boolean()) set.set(name, v.get<bool>(), origin);
-        else if (v.is_number_integer()) set.set(name, v.get<int64_t>(), origin);
-        else if (v.is_number()) set.set(name, v.get<double>(), origin);
-        else if (v.is_string()) set.set(name, v.get<std::string>(), origin);
-        else throw InputError(origin.loc, origin.field(name) + ": expected a number, a string or true/false");
+        std::optional<ParameterValue> value = valueFromJson(v);
+        if (!value) throw InputError(origin.loc, origin.field(name) + ": expected a number, a string or true/false");
+        set.set(name, std::move(*value), origin);
     }
     return set;
+}
+
+std::optional<ParameterValue> ParameterSet::valueFromJson(const nlohmann::json& v) {
+    if (v.is_boolean()) return v.get<bool>();
+    if (v.is_number_integer()) return v.get<int64_t>();
+    if (v.is_number()) return v.get<double>();
+    if (v.is_string()) return v.get<std::string>();
+    return std::nullopt;
 }
 
 }  // namespace rb

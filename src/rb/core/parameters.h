@@ -64,6 +64,8 @@ struct ParameterSpec {
     std::string doc;                   ///< one line
     /// "0.5", "on", "exact" — for messages and `toJson`.
     static std::string text(const ParameterValue& v);
+    /// What a value looks like, for help: "exact|painter", "INT", "FLOAT", "on|off", "TEXT".
+    std::string valueName() const;
 };
 
 class ParameterSet {
@@ -98,6 +100,9 @@ public:
     /// checkpoint or a provenance header can carry the set.
     nlohmann::json toJson() const;
     static ParameterSet fromJson(const nlohmann::json& object, const ParameterOrigin& origin);
+    /// One JSON value as a parameter value: a bool, an integer, a number or a
+    /// string; nullopt for anything else (the caller says where).
+    static std::optional<ParameterValue> valueFromJson(const nlohmann::json& v);
 
 private:
     struct Entry {

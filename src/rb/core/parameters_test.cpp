@@ -48,6 +48,10 @@ TEST(Parameters, BadValuesNameTheirOriginAndTheProblem) {
     EXPECT_EQ(inputErrorMessage([&] { set.read(kEvery); }), "error: gather_every: must be in [0, 100], got 101");
     set.set("gather-every", std::string("99999999999999999999"), ParameterOrigin::commandLine());
     EXPECT_NE(inputErrorMessage([&] { set.read(kEvery); }).find("is not an integer"), std::string::npos);
+    for (const char* text : {"1e9", "3.0", "0x3", ""}) {
+        set.set("gather-every", std::string(text), ParameterOrigin::commandLine());
+        EXPECT_NE(inputErrorMessage([&] { set.read(kEvery); }).find("is not an integer"), std::string::npos) << text;
+    }
 }
 
 TEST(Parameters, WhatNobodyReadIsAnErrorAtItsOrigin) {

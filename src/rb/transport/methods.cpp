@@ -1,13 +1,11 @@
 #include "rb/transport/methods.h"
 
 #include "rb/core/error.h"
+#include "rb/core/text.h"
 #include "rb/sampling/sequences.h"
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/light/light.h"
 #include "rb/transport/path_tracer/path_tracer.h"
-#include "rb/core/text.h"
-
-#include <algorithm>
 
 namespace rb {
 
@@ -154,10 +152,7 @@ std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSet
 std::string describeParameters(const Method& method) {
     std::string out = method.name + ": " + method.doc + "\n";
     for (const ParameterSpec& s : method.parameters) {
-        std::string value = s.choices.empty() ? (s.type == ParameterType::Bool ? "on|off" : "VALUE") : "";
-        if (!s.choices.empty()) value = s.choices.front();
-        for (size_t i = 1; i < s.choices.size(); ++i) value += "|" + s.choices[i];
-        out += "  --" + s.name + " " + value + " (default " + (s.defaultText.empty() ? "none" : s.defaultText) +
+        out += "  --" + s.name + " " + s.valueName() + " (default " + (s.defaultText.empty() ? "none" : s.defaultText) +
                "): " + s.doc + "\n";
     }
     return out;

@@ -402,12 +402,9 @@ ParameterSet parseRenderParameters(const std::string& path, const std::string& t
     if (!render.is_object()) doc.fail("/render", "expected an object, got " + describeJson(render));
     for (const auto& [key, v] : render.items()) {
         const std::string ptr = "/render" + JsonPositions::escape(key);
-        const ParameterOrigin origin = ParameterOrigin::sceneFile(doc.loc(ptr));
-        if (v.is_boolean()) set.set(key, v.get<bool>(), origin);
-        else if (v.is_number_integer()) set.set(key, v.get<int64_t>(), origin);
-        else if (v.is_number()) set.set(key, v.get<double>(), origin);
-        else if (v.is_string()) set.set(key, v.get<std::string>(), origin);
-        else doc.fail(ptr, "expected a number, a string or true/false, got " + describeJson(v));
+        std::optional<ParameterValue> value = ParameterSet::valueFromJson(v);
+        if (!value) doc.fail(ptr, "expected a number, a string or true/false, got " + describeJson(v));
+        set.set(key, std::move(*value), ParameterOrigin::sceneFile(doc.loc(ptr)));
     }
     return set;
 }

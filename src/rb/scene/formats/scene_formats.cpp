@@ -36,7 +36,7 @@ SceneDesc loadPlainMesh(const std::string& path, const std::string& ext) {
     SceneDesc d;
     d.name = fs::path(path).stem().string();
     d.source = path;
-    std::optional<std::string> text = readOrFail(path);
+    std::string text = readOrFail(path);
     if (ext == ".obj") {
         const fs::path dir = fs::path(path).parent_path();
         auto mtl = [&](const std::string& name) -> std::optional<TextSource> {
@@ -45,19 +45,19 @@ SceneDesc loadPlainMesh(const std::string& path, const std::string& ext) {
             if (!t) return std::nullopt;
             return TextSource{p, std::move(*t)};
         };
-        importObj(TextSource{path, std::move(*text)}, mtl, {}, d);
+        importObj(TextSource{path, std::move(text)}, mtl, {}, d);
     } else if (ext == ".bpt") {
         MaterialDesc grey;
         grey.name = "default";
         grey.reflectance = Rgb(0.5f);
         d.materials.push_back(grey);
-        d.meshes.push_back(parseBpt(path, *text, 0, 8, d.name));
+        d.meshes.push_back(parseBpt(path, text, 0, 8, d.name));
     } else {
         MaterialDesc grey;
         grey.name = "default";
         grey.reflectance = Rgb(0.5f);
         d.materials.push_back(grey);
-        d.meshes.push_back(plyToMesh(parsePly(path, *text), 0, d.name));
+        d.meshes.push_back(plyToMesh(parsePly(path, text), 0, d.name));
     }
     d.camera = sideCarCamera(path);
     return d;
