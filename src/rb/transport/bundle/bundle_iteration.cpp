@@ -73,11 +73,10 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     if (m_direct) m_directSum = ImageSum(pixels);
     if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSum = ImageSum(pixels);
     if (options.gatherEvery < 0)
-        throw InputError("gather-every: must be >= 0, got " + std::to_string(options.gatherEvery));
-    if (m_options.gatherEvery == 0)
-        m_options.gatherEvery = defaultGatherEvery(size_t(m_eye.width()) * size_t(m_eye.height()), m_mapResolution);
+        throw ParameterError("gather-every", "must be >= 0, got " + std::to_string(options.gatherEvery));
+    if (m_options.gatherEvery == 0) m_options.gatherEvery = defaultGatherEvery(pixels, m_mapResolution);
     if (options.eyeDirectEvery < 1)
-        throw InputError("eye-direct-every: must be >= 1, got " + std::to_string(options.eyeDirectEvery));
+        throw ParameterError("eye-direct-every", "must be >= 1, got " + std::to_string(options.eyeDirectEvery));
     // L_0 = Le (transported part, plus the direct light D), known along the
     // first pair ±d_1 only.
     m_d = uniformSphere(m_directions->next2D());
