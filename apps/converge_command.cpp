@@ -67,7 +67,6 @@ int ConvergeCommand::run() {
     const bool light = settings.method == "light";
     if (settings.method != "bundle" && !light)
         throw InputError("--method: converge takes bundle or light, not \"" + settings.method + "\"");
-    if (iterations < 1) throw InputError("--iterations: must be >= 1");
     if (referenceIterations < 0) throw InputError("--reference-iterations: must be >= 0");
     std::vector<std::string> names = splitList(sequences);
     if (names.empty()) throw InputError("--sequences: give at least one sequence");
