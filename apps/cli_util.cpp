@@ -90,6 +90,16 @@ LoadOptions SceneFlags::loadOptionsFor(const Method& method) const {
     return o;
 }
 
+std::unique_ptr<Scene> SceneFlags::load(const LoadOptions& options) const {
+    auto loaded = loadScene(scene, options);
+    printWarnings(loaded->warnings());
+    return loaded;
+}
+
+void printWarnings(const std::vector<std::string>& warnings) {
+    for (const std::string& w : warnings) std::fprintf(stderr, "raybundle: %s\n", w.c_str());
+}
+
 void ParameterFlags::add(CLI::App& app) {
     m_app = &app;
     // One flag per name: the run's, then each method's, in table order; a

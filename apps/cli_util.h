@@ -27,6 +27,9 @@ struct SceneFlags {
     /// The same with what `method` asks of the scene (Method::prepareScene);
     /// an explicit --split-contacts wins.
     LoadOptions loadOptionsFor(const Method& method) const;
+    /// Loads the scene and prints its reader's warnings to stderr, one line
+    /// each (even with --quiet: they say the image may not be what the file meant).
+    std::unique_ptr<Scene> load(const LoadOptions& options) const;
 };
 
 /// The run's and every method's parameters as flags --NAME, made from the
@@ -57,6 +60,9 @@ RunParameters resolveRun(ParameterSet commandLine, bool quiet, const std::string
 
 /// Fails before rendering, not after an hour of it: the path must end in
 /// `extension` and its folder must exist and be writable.
+/// A scene reader's warnings on stderr, one "raybundle: " line each.
+void printWarnings(const std::vector<std::string>& warnings);
+
 void checkOutputPath(const std::string& flag, const std::string& path, const std::string& extension);
 
 /// Throws InputError "--flag: value is not a finite number >= lo" etc.

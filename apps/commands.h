@@ -48,6 +48,13 @@ struct ConvergeCommand {
     std::string reference, prefix = "converge";
 };
 
+struct ConvertCommand {
+    explicit ConvertCommand(CLI::App& parent);
+    int run();
+    CLI::App* app;
+    std::string scene, output;
+};
+
 struct PlotCommand {
     explicit PlotCommand(CLI::App& parent);
     int run();

@@ -107,7 +107,7 @@ int ConvergeCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
     const Method& method = findMethod(settings.method);
-    auto scene = loadScene(sceneFlags.scene, sceneFlags.loadOptionsFor(method));
+    auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
     for (const std::string& s : schemeNames)
         if (s == "semi") {  // before the reference run
             try {

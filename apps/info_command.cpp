@@ -13,7 +13,7 @@ InfoCommand::InfoCommand(CLI::App& parent) {
 
 int InfoCommand::run() {
     // As modelled, like --patches: the render's log line names what a method refines to.
-    auto scene = loadScene(sceneFlags.scene, sceneFlags.loadOptions());
+    auto scene = sceneFlags.load(sceneFlags.loadOptions());
     std::fputs(describeScene(*scene).c_str(), stdout);
     return 0;
 }

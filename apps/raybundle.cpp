@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     rb::cli::CompareCommand compare(app);
     rb::cli::ConvergeCommand converge(app);
     rb::cli::PlotCommand plot(app);
+    rb::cli::ConvertCommand convert(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand(compare.app)) return compare.run();
         if (app.got_subcommand(converge.app)) return converge.run();
         if (app.got_subcommand(plot.app)) return plot.run();
+        if (app.got_subcommand(convert.app)) return convert.run();
     } catch (const rb::InputError& e) {
         std::fprintf(stderr, "raybundle: %s\n", e.what());
         return rb::kInputErrorExitCode;

@@ -61,7 +61,7 @@ int RenderCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
-    auto scene = loadScene(sceneFlags.scene, sceneFlags.loadOptionsFor(method));
+    auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
     auto integrator = createIntegrator(*scene, settings, run.parameters);
     if (!settings.quiet) {
         std::fprintf(stderr, "raybundle: %s: %zu patches, %dx%d\n", sceneFlags.scene.c_str(), scene->patches().size(),

@@ -13,6 +13,7 @@ packages=(
   libcli11-dev         # command line
   libpcg-cpp-dev       # PCG32 random numbers
   libtinyobjloader-dev # OBJ/MTL meshes
+  libtinygltf-dev      # glTF 2.0 scenes
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # benchmarks
 )

@@ -323,3 +323,20 @@ TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {
 }
 
 }  // namespace
+
+// `convert` writes a JSON scene that renders; bad input leaves no file.
+TEST_F(CliTest, ConvertWritesAJsonSceneAndFailsCleanly) {
+    const std::string out = (dir / "box.json").string();
+    RunResult r = runCli("convert " + std::string(RB_SOURCE_DIR) + "/data/cornell-box.gltf " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const std::string exr = (dir / "box.exr").string();
+    ASSERT_EQ(runCli("render " + out + " --method path --spp 1 --resolution 8x8 -q -o " + exr).exitCode, 0);
+    fs::remove(out);
+    fs::remove(exr);
+    expectInputError("convert " + (dir / "missing.gltf").string() + " " + out, {"missing.gltf", "file not found"});
+    expectInputError("convert cornell " + (dir / "box.exr").string(), {"box.exr", ".json"});
+    const std::string bad = write("bad.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [{\"mesh\": 3}]}");
+    expectInputError("convert " + bad + " " + out, {"bad.gltf:1:", "/nodes/0/mesh", "does not exist"});
+    expectInputError("render " + bad + " -q -o " + exr, {"bad.gltf:1:", "/nodes/0/mesh"});
+}

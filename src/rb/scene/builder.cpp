@@ -4,6 +4,7 @@
 #include "rb/core/check.h"
 #include "rb/core/math.h"
 #include "rb/scene/contact_split.h"
+#include "rb/scene/default_view.h"
 #include "rb/scene/tessellate.h"
 
 #include <algorithm>
@@ -23,20 +24,6 @@ std::shared_ptr<const Bsdf> makeBsdf(const MaterialDesc& m) {
     }
     RB_CHECK(false);
     return nullptr;
-}
-
-CameraDesc framingCamera(const Bounds3& bounds) {
-    CameraDesc c;
-    c.vfovDegrees = 40.0f;
-    const Vec3 centre = bounds.center();
-    const float r = std::max(bounds.boundingRadius(), 1e-6f);
-    // The bounding sphere touches the frustum when distance = r / sin(vfov/2).
-    const float dist = r / std::sin(0.5f * c.vfovDegrees * kPi / 180.0f);
-    c.position = centre + Vec3(0, 0, dist);
-    c.lookAt = centre;
-    c.up = Vec3(0, 1, 0);
-    c.width = c.height = 256;
-    return c;
 }
 
 std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& options) {
@@ -88,20 +75,16 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
     std::vector<SceneObject> objects;
     for (const MeshDesc& m : desc.meshes) objects.push_back(SceneObject{m.name});
 
-    CameraDesc cam;
-    if (desc.camera) {
-        cam = *desc.camera;
-    } else {
-        Bounds3 b;
-        for (const InputTriangle& t : tris)
-            for (const Vec3& p : t.p) b.extend(p);
-        cam = framingCamera(b);
-    }
-    if (options.width > 0) cam.width = options.width;
-    if (options.height > 0) cam.height = options.height;
-
-    auto scene = std::make_unique<Scene>(desc.name, Camera(cam), std::move(materials), std::move(objects),
-                                         std::move(patches), desc.environment);
+    const auto resized = [&](CameraDesc cam) {
+        if (options.width > 0) cam.width = options.width;
+        if (options.height > 0) cam.height = options.height;
+        return Camera(cam);
+    };
+    // Without a camera the view is chosen by what it sees, so it needs the built scene.
+    auto scene = std::make_unique<Scene>(desc.name, resized(desc.camera.value_or(CameraDesc{})), std::move(materials),
+                                         std::move(objects), std::move(patches), desc.environment);
+    if (!desc.camera) scene->setCamera(resized(chooseDefaultView(*scene)));
+    scene->setWarnings(desc.warnings);
     scene->setInputTriangles(tris.size());
     scene->setRenderHints(desc.render);
     return scene;

@@ -8,7 +8,8 @@
 
 namespace rb {
 
-/// Builds the scene. Subdivision: options.maxPatchEdge and options.targetPatches
+/// Builds the scene; a scene without a camera gets chooseDefaultView's
+/// (default_view.h). Subdivision: options.maxPatchEdge and options.targetPatches
 /// (the finer of the two when both are set); when neither is set, the scene's
 /// own render.patches target. Resolution: options.width/height override the
 /// camera's. Throws InputError when no patch is left (empty scene).
@@ -16,10 +17,5 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
 
 /// BSDF for a validated material description.
 std::shared_ptr<const Bsdf> makeBsdf(const MaterialDesc& m);
-
-/// The default view of a scene without a camera: from the +z side, looking
-/// down -z at the centre of `bounds`, far enough that the bounding sphere fits
-/// the 40° vertical field of view; 256x256.
-CameraDesc framingCamera(const Bounds3& bounds);
 
 }  // namespace rb

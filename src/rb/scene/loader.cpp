@@ -3,8 +3,11 @@
 #include "rb/core/error.h"
 #include "rb/scene/builder.h"
 #include "rb/scene/builtin/builtin_scenes.h"
+#include "rb/scene/formats/json_writer.h"
 #include "rb/scene/formats/scene_formats.h"
 #include "rb/core/text.h"
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -19,16 +22,8 @@ std::string builtinList() { return joined(builtinSceneNames()); }
 
 }  // namespace
 
-std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options) {
-    if (options.targetPatches < 0) throw InputError("target patches: " + std::to_string(options.targetPatches) + " is negative");
-    if (options.maxEdgeFraction < 0 || !(options.maxEdgeFraction <= 1))
-        throw InputError("max edge fraction: " + std::to_string(options.maxEdgeFraction) + " is not in [0, 1]");
-    if (options.maxPatchEdge < 0 || !std::isfinite(options.maxPatchEdge))
-        throw InputError("max patch edge: " + std::to_string(options.maxPatchEdge) + " is not a non-negative number");
-    if (options.width < 0 || options.height < 0) throw InputError("resolution: negative width or height");
-
-    if (std::optional<SceneDesc> builtin = builtinSceneDesc(nameOrPath)) return buildScene(*builtin, options);
-
+SceneDesc loadSceneDesc(const std::string& nameOrPath) {
+    if (std::optional<SceneDesc> builtin = builtinSceneDesc(nameOrPath)) return std::move(*builtin);
     const SceneFormat* format = findSceneFormat(nameOrPath);
     std::error_code ec;
     if (!fs::exists(nameOrPath, ec)) {
@@ -40,7 +35,25 @@ std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOption
         throw InputError(FileLoc{nameOrPath}, "unknown scene file type \"" + fs::path(nameOrPath).extension().string() +
                                                   "\" (expected " + sceneFormatList() + "; built-in scenes: " +
                                                   builtinList() + ")");
-    return buildScene(format->read(nameOrPath), options);
+    return format->read(nameOrPath);
+}
+
+std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options) {
+    if (options.targetPatches < 0) throw InputError("target patches: " + std::to_string(options.targetPatches) + " is negative");
+    if (options.maxEdgeFraction < 0 || !(options.maxEdgeFraction <= 1))
+        throw InputError("max edge fraction: " + std::to_string(options.maxEdgeFraction) + " is not in [0, 1]");
+    if (options.maxPatchEdge < 0 || !std::isfinite(options.maxPatchEdge))
+        throw InputError("max patch edge: " + std::to_string(options.maxPatchEdge) + " is not a non-negative number");
+    if (options.width < 0 || options.height < 0) throw InputError("resolution: negative width or height");
+    return buildScene(loadSceneDesc(nameOrPath), options);
+}
+
+std::string sceneAsJson(const std::string& nameOrPath, std::vector<std::string>& warnings) {
+    const SceneDesc desc = loadSceneDesc(nameOrPath);
+    warnings.insert(warnings.end(), desc.warnings.begin(), desc.warnings.end());
+    // A scene without a camera gets its default view, which only the built scene can choose.
+    const CameraDesc camera = desc.camera ? *desc.camera : buildScene(desc, {})->camera().desc();
+    return jsonSceneText(desc, camera, loadRenderParameters(nameOrPath).toJson());
 }
 
 ParameterSet loadRenderParameters(const std::string& nameOrPath) {

@@ -1,11 +1,13 @@
 #pragma once
 // Entry point for every way a user names a scene: a built-in name
 // ("cornell", "furnace", optionally with parameters as
-// "furnace:albedo=0.5,emission=0.5"), a JSON scene file (.json) or a plain
-// OBJ+MTL file (.obj). Errors are InputError with file, line and field.
+// "furnace:albedo=0.5,emission=0.5") or a file in one of the formats of the
+// format table (formats/scene_formats.h: JSON, OBJ, PLY, BPT, glTF, pbrt).
+// Errors are InputError with file, line and field.
 
 #include "rb/core/parameters.h"
 #include "rb/scene/scene.h"
+#include "rb/scene/scene_desc.h"
 
 #include <memory>
 #include <string>
@@ -37,9 +39,19 @@ struct LoadOptions {
 
 std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options = {});
 
+/// The scene as read, before it is built (no tessellation, no default camera):
+/// what `raybundle convert` writes out.
+SceneDesc loadSceneDesc(const std::string& nameOrPath);
+
 /// The render block of a JSON scene file as parameters (parseRenderParameters);
 /// empty for every other scene. Reads the file, so call it before loadScene.
 ParameterSet loadRenderParameters(const std::string& nameOrPath);
+
+/// `raybundle convert`: the scene as a JSON scene's text (formats/json_writer.h),
+/// seen by the camera the renderer would use (the file's, or the default
+/// view) and with the file's render block; the reader's warnings are
+/// appended to `warnings`.
+std::string sceneAsJson(const std::string& nameOrPath, std::vector<std::string>& warnings);
 
 /// Names accepted by loadScene() without a file.
 std::vector<std::string> builtinSceneNames();

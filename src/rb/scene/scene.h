@@ -80,6 +80,9 @@ public:
     /// (degenerate ones dropped), for `raybundle info`.
     size_t inputTriangles() const { return m_inputTriangles; }
     void setInputTriangles(size_t n) { m_inputTriangles = n; }
+    /// What the scene's reader mapped approximately or dropped (SceneDesc::warnings).
+    const std::vector<std::string>& warnings() const { return m_warnings; }
+    void setWarnings(std::vector<std::string> w) { m_warnings = std::move(w); }
 
 private:
     std::string m_name;
@@ -93,6 +96,7 @@ private:
     EmitterSampler m_emitters;
     SceneRenderHints m_renderHints;
     size_t m_inputTriangles = 0;
+    std::vector<std::string> m_warnings;
 };
 
 }  // namespace rb

@@ -56,6 +56,9 @@ struct SceneDesc {
     std::vector<MeshDesc> meshes;
     Rgb environment;
     SceneRenderHints render;
+    /// What a reader mapped approximately or dropped, one line each
+    /// ("file:line:col: warning: ..."); the CLI prints them after loading.
+    std::vector<std::string> warnings;
 
     /// Index of the material called `materialName`, if any (the first one defined).
     std::optional<uint32_t> findMaterial(const std::string& materialName) const {

@@ -44,6 +44,16 @@ void Transform::apply(MeshDesc& mesh) const {
     for (Vec3& n : mesh.normals) n = normal(n);
 }
 
+void transformMesh(const Affine& m, MeshDesc& mesh) {
+    for (Vec3& p : mesh.positions) p = m.point(p);
+    for (Vec3& n : mesh.normals) n = m.normal(n);
+    if (m.determinant() < 0)
+        for (MeshDesc::Face& f : mesh.faces) {
+            std::reverse(f.v.begin(), f.v.end());
+            std::reverse(f.n.begin(), f.n.end());
+        }
+}
+
 void computeSmoothNormals(MeshDesc& mesh) {
     std::vector<Vec3> acc(mesh.positions.size());
     bool any = false;

@@ -2,6 +2,7 @@
 // Built-in shapes (quad, box, sphere) as polygon meshes in object space, and
 // the affine transform that places them (and imported meshes) in the world.
 
+#include "rb/geometry/affine.h"
 #include "rb/scene/scene_desc.h"
 
 namespace rb {
@@ -27,6 +28,12 @@ private:
     Vec3 m_translate;
     bool m_identity = true;
 };
+
+/// Transforms positions and normals of `mesh` in place by a general affine
+/// map. A mirroring map (negative determinant) also reverses every face's
+/// vertex order, so that the counter-clockwise side, and with it the emitting
+/// side, is the image of the side that was the front before.
+void transformMesh(const Affine& m, MeshDesc& mesh);
 
 /// Gives faces without normals smooth vertex normals: per position, the
 /// area-weighted sum of the normals of the faces around it (faces that have

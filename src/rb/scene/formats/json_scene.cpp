@@ -272,7 +272,71 @@ private:
         o.fail(key, "unknown material \"" + name + "\" (defined: " + (names.empty() ? "none" : joined(names)) + ")");
     }
 
+    // A mesh written out in the scene itself ("positions", "faces" and
+    // optionally "normals"), as `raybundle convert` writes every imported
+    // mesh. A zero normal is kept, as from an OBJ: the builder then uses the
+    // face's own.
+    void parseInlineMesh(JsonObject& o, const Transform& xf, const std::string& name) {
+        MeshDesc mesh;
+        mesh.name = name.empty() ? "mesh" : name;
+        const uint32_t mat = material(o, true).value();
+        const auto vectors = [&](const std::string& key) {
+            const nlohmann::json& a = o.require(key);
+            const std::string p = o.pointerOf(key);
+            if (!a.is_array()) m_doc.fail(p, "expected an array of [x, y, z], got " + describeJson(a));
+            std::vector<Vec3> out;
+            out.reserve(a.size());
+            for (size_t i = 0; i < a.size(); ++i) {
+                const std::string pi = p + "/" + std::to_string(i);
+                if (!a[i].is_array() || a[i].size() != 3) m_doc.fail(pi, "expected [x, y, z], got " + describeJson(a[i]));
+                Vec3 v;
+                for (int c = 0; c < 3; ++c) {
+                    const nlohmann::json& x = a[i][size_t(c)];
+                    // The usual case without building a pointer; checkedNumber says what is wrong.
+                    const double d = x.is_number() ? x.get<double>() : std::numeric_limits<double>::quiet_NaN();
+                    v[c] = std::fabs(d) <= double(std::numeric_limits<float>::max())
+                               ? float(d)
+                               : float(checkedNumber(m_doc, pi + "/" + std::to_string(c), x, {}));
+                }
+                out.push_back(v);
+            }
+            return out;
+        };
+        mesh.positions = vectors("positions");
+        if (o.has("normals")) {
+            mesh.normals = vectors("normals");
+            if (mesh.normals.size() != mesh.positions.size())
+                o.fail("normals", std::to_string(mesh.normals.size()) + " normals for " +
+                                      std::to_string(mesh.positions.size()) + " positions (one per position)");
+        }
+        const nlohmann::json& faces = o.require("faces");
+        if (!faces.is_array()) o.fail("faces", "expected an array of index arrays, got " + describeJson(faces));
+        for (size_t i = 0; i < faces.size(); ++i) {
+            const std::string pi = o.pointerOf("faces") + "/" + std::to_string(i);
+            if (!faces[i].is_array() || faces[i].size() < 3)
+                m_doc.fail(pi, "expected an array of at least 3 position indices, got " + describeJson(faces[i]));
+            MeshDesc::Face f;
+            f.material = mat;
+            for (size_t k = 0; k < faces[i].size(); ++k) {
+                const nlohmann::json& x = faces[i][k];
+                if (x.is_number_unsigned() && x.get<uint64_t>() < mesh.positions.size()) {
+                    f.v.push_back(uint32_t(x.get<uint64_t>()));
+                    continue;
+                }
+                const std::string pk = pi + "/" + std::to_string(k);
+                checkedNumber(m_doc, pk, x, {0, double(mesh.positions.size()) - 1, false, false});
+                m_doc.fail(pk, "an index must be a whole number");
+            }
+            if (!mesh.normals.empty()) f.n = f.v;
+            mesh.faces.push_back(std::move(f));
+        }
+        o.finish();
+        xf.apply(mesh);
+        m_desc.meshes.push_back(std::move(mesh));
+    }
+
     void parseMesh(JsonObject& o, const Transform& xf, const std::string& name) {
+        if (!o.has("file") && o.has("positions")) return parseInlineMesh(o, xf, name);
         const std::string file = o.string("file", std::nullopt);
         const fs::path resolved = (fs::path(m_doc.path()).parent_path() / file).lexically_normal();
         std::string ext = resolved.extension().string();

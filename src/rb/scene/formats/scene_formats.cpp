@@ -2,6 +2,7 @@
 
 #include "rb/core/error.h"
 #include "rb/scene/formats/bpt_reader.h"
+#include "rb/scene/formats/gltf_import.h"
 #include "rb/scene/formats/json_scene.h"
 #include "rb/scene/formats/obj_import.h"
 #include "rb/scene/formats/ply_import.h"
@@ -74,6 +75,8 @@ std::vector<SceneFormat> makeFormats() {
         {".obj", "Wavefront OBJ with its MTL materials", plain(".obj"), nullptr},
         {".ply", "PLY triangles and polygons, ASCII or binary", plain(".ply"), nullptr},
         {".bpt", "Bézier patches (the Newell teapot's format)", plain(".bpt"), nullptr},
+        {".gltf", "glTF 2.0, JSON with its buffers", readGltfScene, nullptr},
+        {".glb", "glTF 2.0, binary", readGltfScene, nullptr},
     };
 }
 
