@@ -68,7 +68,8 @@ TEST_P(SameSceneTwoFormats, EveryBlockAgreesWithinNoise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, SameSceneTwoFormats,
-                         ::testing::Values(std::make_pair("data/cornell-box.gltf", "data/cornell-box.obj")),
+                         ::testing::Values(std::make_pair("data/cornell-box.gltf", "data/cornell-box.obj"),
+                                           std::make_pair("scenes/cornell.pbrt", "data/cornell-box.obj")),
                          [](const auto& p) {
                              const std::string ext = std::filesystem::path(p.param.first).extension().string();
                              return ext.substr(1) + "_vs_obj";

@@ -24,13 +24,13 @@ set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/room_data.cpp PROPERTIES
 rb_module(NAME scene
   SOURCES scene.cpp emitters.cpp tessellate.cpp contact_split.cpp shapes.cpp builder.cpp default_view.cpp loader.cpp scene_info.cpp
           formats/scene_formats.cpp formats/text_file.cpp formats/json_positions.cpp formats/json_reader.cpp formats/json_scene.cpp formats/json_writer.cpp
-          formats/obj_import.cpp formats/ply_reader.cpp formats/ply_import.cpp formats/bpt_reader.cpp formats/gltf_import.cpp
+          formats/obj_import.cpp formats/ply_reader.cpp formats/ply_import.cpp formats/bpt_reader.cpp formats/gltf_import.cpp formats/pbrt_tokenizer.cpp formats/pbrt_scene.cpp
           builtin/builtin_scenes.cpp builtin/scene_kit.cpp builtin/sphere_flake.cpp builtin/terrain.cpp
           builtin/room_scene.cpp builtin/flake_scene.cpp builtin/terrain_scene.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/cornell_data.cpp ${CMAKE_CURRENT_BINARY_DIR}/room_data.cpp
   DEPS rb_bsdf rb_geometry rb_sampling rb_core
   PRIVATE_DEPS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF TBB::tbb
-  TESTS scene_test.cpp scene_errors_test.cpp formats/formats_test.cpp formats/gltf_test.cpp formats/json_writer_test.cpp builtin/paper_scenes_test.cpp contact_split_test.cpp default_view_test.cpp)
+  TESTS scene_test.cpp scene_errors_test.cpp formats/formats_test.cpp formats/gltf_test.cpp formats/json_writer_test.cpp formats/pbrt_test.cpp builtin/paper_scenes_test.cpp contact_split_test.cpp default_view_test.cpp)
 if(TARGET rb_scene_tests)
   target_compile_definitions(rb_scene_tests PRIVATE RB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -71,7 +71,7 @@ TEST_P(ConvertRoundTrip, TheJsonBuildsTheSamePatchesMaterialsAndCamera) {
 
 INSTANTIATE_TEST_SUITE_P(Formats, ConvertRoundTrip,
                          ::testing::Values("cornell-glossy", "furnace", "data/cornell-box.obj", "data/cornell-box.gltf",
-                                           "data/teapot.bpt", "data/beethoven.ply", "scenes/room.json",
+                                           "data/teapot.bpt", "data/beethoven.ply", "scenes/room.json", "scenes/cornell.pbrt",
                                            "scenes/shapes.json"),
                          [](const auto& p) {
                              std::string n;

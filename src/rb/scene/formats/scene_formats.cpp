@@ -5,6 +5,7 @@
 #include "rb/scene/formats/gltf_import.h"
 #include "rb/scene/formats/json_scene.h"
 #include "rb/scene/formats/obj_import.h"
+#include "rb/scene/formats/pbrt_scene.h"
 #include "rb/scene/formats/ply_import.h"
 #include "rb/scene/formats/text_file.h"
 
@@ -77,6 +78,8 @@ std::vector<SceneFormat> makeFormats() {
         {".bpt", "Bézier patches (the Newell teapot's format)", plain(".bpt"), nullptr},
         {".gltf", "glTF 2.0, JSON with its buffers", readGltfScene, nullptr},
         {".glb", "glTF 2.0, binary", readGltfScene, nullptr},
+        {".pbrt", "pbrt-v4 scene, the common subset (docs/scene-format.md)",
+         [](const std::string& path) { return parsePbrtScene(path, readOrFail(path)); }, nullptr},
     };
 }
 
