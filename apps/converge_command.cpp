@@ -150,8 +150,10 @@ int ConvergeCommand::run() {
     ConvergenceResult result = runConvergence(labels, iterations, ref, [&](const std::string& label) {
         return createIntegrator(*scene, settings, series.at(label));
     }, copt);
-    writeConvergenceCsv(prefix + ".csv", result);
-    writeConvergenceSvg(prefix + ".svg", result, "Relative L1 error vs iterations: " + sceneFlags.scene);
+    AtomicFileSet outputs;   // the CSV and its plot appear together
+    writeConvergenceCsv(prefix + ".csv", result, &outputs);
+    writeConvergenceSvg(prefix + ".svg", result, "Relative L1 error vs iterations: " + sceneFlags.scene, &outputs);
+    outputs.commit();
     if (!settings.quiet) std::fprintf(stderr, "raybundle: wrote %s.csv and %s.svg\n", prefix.c_str(), prefix.c_str());
     return 0;
 }

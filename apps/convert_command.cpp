@@ -1,9 +1,6 @@
 #include "commands.h"
 
 #include "rb/core/atomic_file.h"
-#include "rb/core/error.h"
-
-#include <fstream>
 
 namespace rb::cli {
 
@@ -18,12 +15,7 @@ int ConvertCommand::run() {
     std::vector<std::string> warnings;
     const std::string text = sceneAsJson(scene, warnings);
     printWarnings(warnings);
-    writeAtomically(output, [&](const std::string& tmp) {
-        std::ofstream out(tmp, std::ios::binary);
-        out << text;
-        out.close();
-        if (!out) throw InputError(FileLoc{output}, "could not write the scene");
-    });
+    writeTextAtomically(output, text);
     return 0;
 }
 

@@ -69,9 +69,12 @@ int RenderCommand::run() {
         std::fprintf(stderr, "raybundle: %s\nraybundle: %s\n", settings.describe().c_str(),
                      integrator->describe().c_str());
     }
+    // The EXR and the PNG appear together or not at all.
     auto writeOutputs = [&](const Film& image) {
-        writeExr(output, image);
-        if (!png.empty()) writePng(png, image, float(exposure));
+        AtomicFileSet outputs;
+        writeExr(output, image, &outputs);
+        if (!png.empty()) writePng(png, image, float(exposure), &outputs);
+        outputs.commit();
     };
     const InterruptGuard interrupts;
     RenderStats stats = runProgressive(*integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); });

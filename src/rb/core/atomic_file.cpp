@@ -11,8 +11,14 @@
 
 namespace rb {
 
-void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-    namespace fs = std::filesystem;
+namespace fs = std::filesystem;
+
+AtomicFileSet::~AtomicFileSet() {
+    std::error_code ec;
+    for (const auto& staged : m_staged) fs::remove(staged.first, ec);
+}
+
+void AtomicFileSet::stage(const std::string& path, const std::function<void(const std::string&)>& write) {
     fs::path target(path);
     fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
     std::error_code ec;
@@ -33,11 +39,37 @@ void writeAtomically(const std::string& path, const std::function<void(const std
         fs::remove(tmp, ec);
         throw;
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        int err = errno;
-        fs::remove(tmp, ec);
-        throw InputError(FileLoc{path}, std::string("cannot write output: ") + std::strerror(err));
+    m_staged.emplace_back(std::move(tmp), path);
+}
+
+void AtomicFileSet::commit() {
+    while (!m_staged.empty()) {
+        const auto [tmp, path] = m_staged.front();
+        m_staged.erase(m_staged.begin());
+        if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+            const int err = errno;
+            std::error_code ec;
+            fs::remove(tmp, ec);
+            throw InputError(FileLoc{path}, std::string("cannot write output: ") + std::strerror(err));
+        }
     }
+}
+
+void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+    AtomicFileSet one;
+    one.stage(path, write);
+    one.commit();
+}
+
+void writeTextAtomically(const std::string& path, const std::string& text, AtomicFileSet* together) {
+    const auto write = [&](const std::string& tmp) {
+        std::ofstream out(tmp, std::ios::binary);
+        out << text;
+        out.close();
+        if (!out) throw InputError(FileLoc{path}, std::string("cannot write output: ") + std::strerror(errno));
+    };
+    if (together) together->stage(path, write);
+    else writeAtomically(path, write);
 }
 
 }  // namespace rb

@@ -1,15 +1,41 @@
 #pragma once
 // Outputs appear whole or not at all: write to a temporary file beside the
-// target, then rename it over the target.
+// target, then rename it over the target. Several outputs of one command
+// (an EXR and its PNG, a CSV and its SVG) appear together: all are written
+// first, and only then renamed.
 
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace rb {
 
-/// Calls write(tmpPath) and renames tmpPath to path on success. Throws
-/// InputError naming `path` if the folder is not writable or the rename fails;
-/// on any exception the temporary file is removed.
+/// Outputs written now and renamed into place together by commit(). A set
+/// destroyed before commit() (an exception, a later output that failed)
+/// removes its temporaries, so none of its outputs appears.
+class AtomicFileSet {
+public:
+    AtomicFileSet() = default;
+    AtomicFileSet(const AtomicFileSet&) = delete;
+    AtomicFileSet& operator=(const AtomicFileSet&) = delete;
+    ~AtomicFileSet();
+
+    /// Calls write(tmpPath) for a temporary beside `path`. Throws InputError
+    /// naming `path` if its folder is missing or not writable; on any
+    /// exception that temporary is removed (the others stay staged).
+    void stage(const std::string& path, const std::function<void(const std::string& tmpPath)>& write);
+    /// Renames every staged temporary over its target, in order.
+    void commit();
+
+private:
+    std::vector<std::pair<std::string, std::string>> m_staged;   // temporary, target
+};
+
+/// One output on its own: stage, then commit.
 void writeAtomically(const std::string& path, const std::function<void(const std::string& tmpPath)>& write);
+
+/// `text` to `path` the same way; staged into `together` instead when given.
+void writeTextAtomically(const std::string& path, const std::string& text, AtomicFileSet* together = nullptr);
 
 }  // namespace rb

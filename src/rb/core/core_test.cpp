@@ -46,6 +46,35 @@ TEST(WriteAtomically, LeavesNoFileWhenWriterThrows) {
     fs::remove_all(dir);
 }
 
+// Outputs of one command appear together: when a later one fails, the
+// earlier one staged with it does not appear either, and no temporary stays.
+TEST(AtomicFileSet, AFailedOutputKeepsTheOthersFromAppearing) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / "rb_atomic_set_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string a = (dir / "a.exr").string(), b = (dir / "b.png").string();
+    EXPECT_THROW(
+        {
+            AtomicFileSet set;
+            writeTextAtomically(a, "image", &set);
+            set.stage(b, [](const std::string&) { throw InputError("disk full"); });
+            set.commit();
+        },
+        InputError);
+    EXPECT_TRUE(fs::is_empty(dir));
+    {
+        AtomicFileSet set;
+        writeTextAtomically(a, "image", &set);
+        writeTextAtomically(b, "png", &set);
+        EXPECT_FALSE(fs::exists(a)) << "nothing appears before commit";
+        set.commit();
+    }
+    EXPECT_TRUE(fs::exists(a));
+    EXPECT_TRUE(fs::exists(b));
+    fs::remove_all(dir);
+}
+
 TEST(WriteAtomically, MissingFolderIsAnInputError) {
     try {
         writeAtomically("/nonexistent-folder-rb/out.exr", [](const std::string&) {});

@@ -3,7 +3,7 @@
 #include "rb/core/check.h"
 #include "rb/core/error.h"
 #include "rb/experiments/svg_plot.h"
-#include "rb/experiments/text_output.h"
+#include "rb/core/atomic_file.h"
 #include "rb/image/image_io.h"
 #include "rb/render/progress.h"
 
@@ -97,11 +97,12 @@ std::string convergenceCsv(const ConvergenceResult& result) {
     return csv;
 }
 
-void writeConvergenceCsv(const std::string& path, const ConvergenceResult& result) {
-    writeTextAtomically(path, convergenceCsv(result));
+void writeConvergenceCsv(const std::string& path, const ConvergenceResult& result, AtomicFileSet* together) {
+    writeTextAtomically(path, convergenceCsv(result), together);
 }
 
-void writeConvergenceSvg(const std::string& path, const ConvergenceResult& result, const std::string& title) {
+void writeConvergenceSvg(const std::string& path, const ConvergenceResult& result, const std::string& title,
+                         AtomicFileSet* together) {
     LogLogPlot plot;
     plot.title = title;
     plot.xLabel = "number of iterations";
@@ -122,7 +123,7 @@ void writeConvergenceSvg(const std::string& path, const ConvergenceResult& resul
             if (std::isfinite(y) && y > 0) yMin = std::min(yMin, y), yMax = std::max(yMax, y);
     yMax = std::min(yMax, kMaxPlottedError);
     if (yMax > 0) plot.yRange = decadeRange(std::min(yMin, yMax), yMax);
-    writeLogLogSvg(path, plot);
+    writeLogLogSvg(path, plot, together);
 }
 
 }  // namespace rb

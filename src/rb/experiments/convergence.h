@@ -3,6 +3,7 @@
 // source of randomization points and record the relative L1 error against a
 // reference image at log-spaced iteration counts [SK98 Figures 7 and 10].
 
+#include "rb/core/atomic_file.h"
 #include "rb/image/film.h"
 #include "rb/render/integrator.h"
 
@@ -57,11 +58,11 @@ ConvergenceResult runConvergence(const std::vector<std::string>& sequences, int6
 /// CSV with header "sequence,iterations,seconds,relative_l1", one row per point.
 std::string convergenceCsv(const ConvergenceResult& result);
 /// convergenceCsv written atomically (InputError naming the path on failure).
-void writeConvergenceCsv(const std::string& path, const ConvergenceResult& result);
+void writeConvergenceCsv(const std::string& path, const ConvergenceResult& result, AtomicFileSet* together = nullptr);
 /// A Figure-7-style log-log SVG (iterations vs relative L1, one line per
 /// sequence), atomically. The y axis stops at an error of 10; a diverging
 /// series leaves the plot through its top edge.
 void writeConvergenceSvg(const std::string& path, const ConvergenceResult& result,
-                         const std::string& title = "Relative L1 error vs iterations");
+                         const std::string& title = "Relative L1 error vs iterations", AtomicFileSet* together = nullptr);
 
 }  // namespace rb

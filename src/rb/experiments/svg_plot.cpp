@@ -1,7 +1,7 @@
 #include "rb/experiments/svg_plot.h"
 
 #include "rb/core/check.h"
-#include "rb/experiments/text_output.h"
+#include "rb/core/atomic_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -171,8 +171,8 @@ std::string renderLogLogSvg(const LogLogPlot& plot) {
     return svg;
 }
 
-void writeLogLogSvg(const std::string& path, const LogLogPlot& plot) {
-    writeTextAtomically(path, renderLogLogSvg(plot));
+void writeLogLogSvg(const std::string& path, const LogLogPlot& plot, AtomicFileSet* together) {
+    writeTextAtomically(path, renderLogLogSvg(plot), together);
 }
 
 }  // namespace rb

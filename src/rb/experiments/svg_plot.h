@@ -3,6 +3,8 @@
 // and labels on both axes, one polyline per series, a legend, a title and
 // axis labels. No dependencies; output is plain SVG 1.1.
 
+#include "rb/core/atomic_file.h"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +36,6 @@ struct LogLogPlot {
 /// The plot as an SVG document.
 std::string renderLogLogSvg(const LogLogPlot& plot);
 /// renderLogLogSvg written atomically (InputError naming the path on failure).
-void writeLogLogSvg(const std::string& path, const LogLogPlot& plot);
+void writeLogLogSvg(const std::string& path, const LogLogPlot& plot, AtomicFileSet* together = nullptr);
 
 }  // namespace rb

@@ -33,14 +33,22 @@ void writeBytes(const std::string& tmpPath, const std::string& targetPath, const
 
 }  // namespace detail
 
-void writeExr(const std::string& path, const Film& film) {
-    std::vector<char> bytes = detail::encodeExr(film);
-    writeAtomically(path, [&](const std::string& tmp) { detail::writeBytes(tmp, path, bytes); });
+namespace {
+
+void writeBytesAtomically(const std::string& path, const std::vector<char>& bytes, AtomicFileSet* together) {
+    const auto write = [&](const std::string& tmp) { detail::writeBytes(tmp, path, bytes); };
+    if (together) together->stage(path, write);
+    else writeAtomically(path, write);
 }
 
-void writePng(const std::string& path, const Film& film, float exposureStops) {
-    std::vector<char> bytes = detail::encodePng(film, exposureStops);
-    writeAtomically(path, [&](const std::string& tmp) { detail::writeBytes(tmp, path, bytes); });
+}  // namespace
+
+void writeExr(const std::string& path, const Film& film, AtomicFileSet* together) {
+    writeBytesAtomically(path, detail::encodeExr(film), together);
+}
+
+void writePng(const std::string& path, const Film& film, float exposureStops, AtomicFileSet* together) {
+    writeBytesAtomically(path, detail::encodePng(film, exposureStops), together);
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // Reading and writing films. Every writer is atomic (temporary file + rename)
 // and throws InputError naming the path when it cannot write.
 
+#include "rb/core/atomic_file.h"
 #include "rb/image/film.h"
 
 #include <string>
@@ -9,10 +10,11 @@
 
 namespace rb {
 
-/// Linear 32-bit float RGB OpenEXR.
-void writeExr(const std::string& path, const Film& film);
+/// Linear 32-bit float RGB OpenEXR; staged into `together` (atomic_file.h)
+/// when given, to appear with the command's other outputs.
+void writeExr(const std::string& path, const Film& film, AtomicFileSet* together = nullptr);
 /// 8-bit sRGB PNG after scaling by 2^exposureStops and clamping to [0,1].
-void writePng(const std::string& path, const Film& film, float exposureStops = 0.0f);
+void writePng(const std::string& path, const Film& film, float exposureStops = 0.0f, AtomicFileSet* together = nullptr);
 /// Reads an OpenEXR (RGB channels) or a PFM (colour "PF" or grey "Pf"), chosen by content.
 Film readImage(const std::string& path);
 
