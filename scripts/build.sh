@@ -3,6 +3,8 @@
 #   release (default): optimized, warnings are errors
 #   asan:              AddressSanitizer + UndefinedBehaviorSanitizer, -O1 -g1 (line
 #                      tables: reports keep file:line, the build is faster than -g)
+#   fuzz:              clang-15 with libFuzzer, ASan and UBSan: the fuzz_* programs
+#                      of the scene readers (scripts/fuzz.sh runs them)
 # Extra arguments are passed to `cmake --build` (for example --target raybundle).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +14,9 @@ case "$config" in
   release) flags=(-DCMAKE_BUILD_TYPE=Release -DRB_WERROR=ON) ;;
   asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB_WERROR=ON -DRB_SANITIZE=ON -DRB_BUILD_BENCH=OFF
                   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1") ;;
-  *) echo "build.sh: unknown configuration '$config' (release, asan)" >&2; exit 2 ;;
+  fuzz)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB_FUZZ=ON -DRB_BUILD_TESTS=OFF -DRB_BUILD_BENCH=OFF
+                  -DCMAKE_CXX_COMPILER=clang++-15 "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1") ;;
+  *) echo "build.sh: unknown configuration '$config' (release, asan, fuzz)" >&2; exit 2 ;;
 esac
 cmake -S . -B "build/$config" "${flags[@]}" > /dev/null
 cmake --build "build/$config" -j "$(nproc)" "$@"

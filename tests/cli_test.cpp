@@ -340,3 +340,16 @@ TEST_F(CliTest, ConvertWritesAJsonSceneAndFailsCleanly) {
     expectInputError("convert " + bad + " " + out, {"bad.gltf:1:", "/nodes/0/mesh", "does not exist"});
     expectInputError("render " + bad + " -q -o " + exr, {"bad.gltf:1:", "/nodes/0/mesh"});
 }
+
+// Each importer's bad input is one located line, exit 2, and no output.
+TEST_F(CliTest, ImporterErrorsAreOneLocatedLineAndLeaveNoOutput) {
+    const std::string exr = (dir / "out.exr").string();
+    const std::string pbrt = write("bad.pbrt", "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1]\n");
+    expectInputError("render " + pbrt + " -q -o " + exr, {"bad.pbrt:2:", "Shape \"trianglemesh\"", "\"point3 P\""});
+    const std::string glb = write("bad.glb", "glTF\x02");
+    expectInputError("render " + glb + " -q -o " + exr, {"bad.glb", "not a binary glTF file"});
+    const std::string warned = write("warned.pbrt", "Sampler \"halton\"\nWorldBegin\nShape \"sphere\"\n");
+    RunResult r = runCli("render " + warned + " --method path --spp 1 --resolution 4x4 -q -o " + exr);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("warned.pbrt:1:1: warning: Sampler"), std::string::npos) << r.err;
+}

@@ -168,7 +168,8 @@ void ParameterSet::reportUnused(const std::function<std::string(const std::strin
 
 nlohmann::json ParameterSet::toJson() const {
     nlohmann::json out = nlohmann::json::object();
-    for (const auto& [name, e] : m_entries) std::visit([&](const auto& x) { out[name] = x; }, e.value);
+    // Not a structured binding: clang 15 (the fuzz build's) cannot capture one.
+    for (const auto& entry : m_entries) std::visit([&](const auto& x) { out[entry.first] = x; }, entry.second.value);
     return out;
 }
 

@@ -439,3 +439,14 @@ TEST(SceneErrors, BezierDataBeyondTheDeclaredPatchesIsAnError) {
     const InputError f = loadError(d.write("big.bpt", "1\n3 3\n1e39 0 0\n"));
     EXPECT_CONTAINS(f.message(), "\"1e39\" is not a finite number");
 }
+
+// A lone carriage return ends a line for tinyobjloader, so it does for the
+// OBJ checks too: the face after it is checked (found by fuzzing, where
+// tinyobjloader then read a normal the checks had not counted).
+TEST(SceneErrors, ObjLinesEndAtALoneCarriageReturnAsTinyobjloaderReadsThem) {
+    TempDir dir("cr");
+    const std::string obj = dir.write("cr.obj", "v 0 0 0\rv 1 0 0\r\nv 0 1 0\rf 1//1 2//1 3//1\n");
+    const InputError e = loadError(obj);
+    EXPECT_EQ(e.loc().line, 4) << e.what();
+    EXPECT_CONTAINS(e.message(), "normal index 1 out of range (the file has 0)");
+}

@@ -47,10 +47,8 @@ class GltfReader {
 public:
     GltfReader(const std::string& path) : m_path(path) {}
 
-    SceneDesc read() {
+    SceneDesc read(const std::string* bytes) {
         const bool binary = fs::path(m_path).extension() == ".glb" || fs::path(m_path).extension() == ".GLB";
-        std::optional<std::string> bytes = readWholeFile(m_path);
-        if (!bytes) throw InputError(FileLoc{m_path}, "file not found or unreadable");
         if (bytes->size() >= (size_t(1) << 32)) throw InputError(FileLoc{m_path}, "larger than the 4 GiB glTF allows");
         // Our own parse of the JSON first: syntax errors get a line and column,
         // and every later error finds the line of its JSON pointer.
@@ -484,6 +482,12 @@ private:
 
 }  // namespace
 
-SceneDesc readGltfScene(const std::string& path) { return GltfReader(path).read(); }
+SceneDesc parseGltf(const std::string& path, const std::string& bytes) { return GltfReader(path).read(&bytes); }
+
+SceneDesc readGltfScene(const std::string& path) {
+    std::optional<std::string> bytes = readWholeFile(path);
+    if (!bytes) throw InputError(FileLoc{path}, "file not found or unreadable");
+    return parseGltf(path, *bytes);
+}
 
 }  // namespace rb

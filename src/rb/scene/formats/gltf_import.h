@@ -12,6 +12,9 @@
 namespace rb {
 
 SceneDesc readGltfScene(const std::string& path);
+/// The same for the file's bytes; `path` names it in messages, tells .glb
+/// from .gltf, and is where external buffers are looked up from.
+SceneDesc parseGltf(const std::string& path, const std::string& bytes);
 
 /// Complex index of refraction of a conductor whose reflectance at normal
 /// incidence is `f0` and at grazing angles tends to `edgeTint` (per channel

@@ -32,15 +32,18 @@ std::vector<Token> tokenize(const std::string& line) {
     return out;
 }
 
+// Lines end at \n, \r\n or a lone \r, as tinyobjloader's safeGetline has it:
+// our checks must see the lines its parser sees (a lone \r once hid a face
+// from them, and tinyobjloader read a normal that did not exist).
 template <class F>
 void forEachLine(const std::string& text, F&& f) {
     size_t pos = 0;
     int line = 0;
     while (pos <= text.size()) {
-        size_t e = text.find('\n', pos);
+        size_t e = text.find_first_of("\r\n", pos);
         if (e == std::string::npos) e = text.size();
         f(text.substr(pos, e - pos), ++line);
-        pos = e + 1;
+        pos = e + (e + 1 < text.size() && text[e] == '\r' && text[e + 1] == '\n' ? 2 : 1);
     }
 }
 
@@ -267,6 +270,12 @@ ObjImportResult importObj(const TextSource& obj, const MtlLookup& mtl, const Obj
             dst.push_back({src[3 * size_t(i)], src[3 * size_t(i) + 1], src[3 * size_t(i) + 2]});
             return m[i] = uint32_t(dst.size() - 1);
         };
+        // A last guard behind the line checks: no index tinyobjloader returns
+        // may reach past what it read.
+        for (const tinyobj::index_t& ix : shape.mesh.indices)
+            if (ix.vertex_index < 0 || size_t(ix.vertex_index) >= attrib.vertices.size() / 3 ||
+                size_t(ix.normal_index + 1) > attrib.normals.size() / 3)
+                throw InputError(FileLoc{obj.label}, "OBJ parse error: a face index is out of range");
         size_t offset = 0;
         for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
             const size_t nv = shape.mesh.num_face_vertices[f];
