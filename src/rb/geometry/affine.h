@@ -37,13 +37,14 @@ struct Affine {
         m.a[2][0] = z * x * C - y * s, m.a[2][1] = z * y * C + x * s, m.a[2][2] = z * z * C + c;
         return m;
     }
-    /// A 4x4 matrix given row by row (m[row*4 + col]); the last row must be
-    /// (0, 0, 0, 1) for the map to be affine, which the caller checks.
-    static Affine fromRows(const double* m) {
+    /// A 4x4 matrix given column by column (m[col*4 + row]), the order in
+    /// which pbrt files and glTF list it; its last row must be (0, 0, 0, 1)
+    /// for the map to be affine, which the caller checks.
+    static Affine fromColumns(const double* m) {
         Affine r;
         for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) r.a[i][j] = m[i * 4 + j];
-            r.t[i] = m[i * 4 + 3];
+            for (int j = 0; j < 3; ++j) r.a[i][j] = m[j * 4 + i];
+            r.t[i] = m[12 + i];
         }
         return r;
     }

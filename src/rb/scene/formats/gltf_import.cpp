@@ -156,13 +156,11 @@ private:
         if (!n.matrix.empty()) {
             if (n.matrix.size() != 16) fail(p + "/matrix", "needs 16 numbers");
             finite(n.matrix, "matrix");
-            // Column-major (glTF 2.0 §3.5.3): element (row r, column c) is matrix[c*4 + r].
-            double rows[16];
-            for (int r = 0; r < 4; ++r)
-                for (int c = 0; c < 4; ++c) rows[r * 4 + c] = n.matrix[size_t(c * 4 + r)];
-            if (rows[12] != 0 || rows[13] != 0 || rows[14] != 0 || rows[15] != 1)
+            // Column-major (glTF 2.0 §3.5.3); the last row must be 0 0 0 1.
+            const std::vector<double>& c = n.matrix;
+            if (c[3] != 0 || c[7] != 0 || c[11] != 0 || c[15] != 1)
                 fail(p + "/matrix", "is not affine (its last row must be 0 0 0 1)");
-            return Affine::fromRows(rows);
+            return Affine::fromColumns(c.data());
         }
         Affine m;
         if (!n.translation.empty()) {

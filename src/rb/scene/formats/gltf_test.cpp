@@ -116,6 +116,14 @@ TEST(GltfScene, NodeTransformsComposeParentFirstAndMirroringKeepsTheFrontSide) {
     const Vec3 n2 = cross(m2.positions[m2.faces[0].v[1]] - m2.positions[m2.faces[0].v[0]],
                           m2.positions[m2.faces[0].v[2]] - m2.positions[m2.faces[0].v[0]]);
     EXPECT_GT(n2.z, 0.0f);
+    // A matrix is column-major: its translation is elements 12 to 14.
+    g.nodes = R"([{"mesh": 0, "matrix": [2, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  5, 6, 7, 1]}])";
+    const SceneDesc d3 = readGltfScene(dir.write("v.gltf", g.text()));
+    EXPECT_EQ(d3.meshes[0].positions[1], Vec3(7, 6, 7));
+    g.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 1,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]}])";
+    EXPECT_NE(test::inputErrorMessage([&] { readGltfScene(dir.write("w.gltf", g.text())); })
+                  .find("/nodes/0/matrix: is not affine"),
+              std::string::npos);
 }
 
 TEST(GltfScene, MaterialsMapToConductorDielectricPhongLambertAndEmission) {

@@ -18,7 +18,7 @@
 // The image is pbrt-v4's, not its mirror image: pbrt's camera space is
 // left-handed, so a camera whose raster +x is not our right (forward x up)
 // gets the whole world reflected through the plane of its position, forward
-// and up directions (see pbrt_scene.cpp).
+// and up directions (see pbrt_camera.cpp).
 
 #include "rb/scene/scene_desc.h"
 

@@ -489,6 +489,16 @@ TEST(PbrtErrors, EachAtItsLocation) {
     EXPECT_PBRT_ERROR("WorldBegin\nShape \"sphere\" \"color radius\" 1", "2:16", "pbrt-v3");
 }
 
+TEST(PbrtErrors, ProjectiveTransformsAreRejectedAtTheDirective) {
+    // Column by column: the fourth number of each column is the last row.
+    EXPECT_PBRT_ERROR("WorldBegin\n  Transform [1 0 0 0  0 1 0 0  0 0 1 0.5  0 0 0 1]\n" + std::string(kTriangle), "2:3",
+                      "Transform: projective transforms are not supported");
+    EXPECT_PBRT_ERROR("ConcatTransform [1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 2]", "1:1",
+                      "ConcatTransform: projective transforms are not supported");
+    // An affine matrix with a translation in elements 13-15 is fine.
+    EXPECT_EQ(errorOf("ConcatTransform [1 0 0 0  0 1 0 0  0 0 1 0  1 2 3 1]\nWorldBegin\n"), "");
+}
+
 TEST(PbrtErrors, SamplerGivesOneWarningAtItsLine) {
     const SceneDesc d = parse("Camera \"perspective\"\nSampler \"halton\" \"integer pixelsamples\" 16\nWorldBegin\n");
     ASSERT_EQ(d.warnings.size(), 1u);

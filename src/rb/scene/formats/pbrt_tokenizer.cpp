@@ -3,6 +3,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <utility>
 
 namespace rb {
 
@@ -107,6 +108,31 @@ std::string describeToken(const std::optional<PbrtToken>& t) {
     if (!t) return "end of file";
     if (t->kind == PbrtToken::Kind::String) return "string \"" + t->text + "\"";
     return "\"" + t->text + "\"";
+}
+
+std::optional<PbrtToken> PbrtTokenStream::next() {
+    if (m_peek) return std::exchange(m_peek, std::nullopt);
+    while (!m_files.empty()) {
+        if (auto t = m_files.back().next()) return t;
+        m_files.pop_back();
+    }
+    return std::nullopt;
+}
+
+const std::optional<PbrtToken>& PbrtTokenStream::peek() {
+    if (!m_peek) m_peek = next();
+    return m_peek;
+}
+
+std::optional<std::string> findPbrtFile(const std::filesystem::path& searchDir, const std::string& name,
+                                        std::string& lookedFor) {
+    namespace fs = std::filesystem;
+    const fs::path p(name);
+    const fs::path full = p.is_absolute() || searchDir.empty() ? p : searchDir / p;
+    lookedFor = full.string();
+    std::error_code ec;
+    if (name.empty() || !fs::is_regular_file(full, ec)) return std::nullopt;
+    return lookedFor;
 }
 
 }  // namespace rb

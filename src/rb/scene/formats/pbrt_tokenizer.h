@@ -9,9 +9,11 @@
 
 #include "rb/core/error.h"
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace rb {
 
@@ -44,5 +46,28 @@ private:
 
 /// A short description of a token for messages: "\"foo\"", "[", "end of file".
 std::string describeToken(const std::optional<PbrtToken>& t);
+
+/// The tokens of a file and of the files it Includes: a stack of tokenizers,
+/// the innermost file on top, with one token of look-ahead.
+class PbrtTokenStream {
+public:
+    void push(std::string label, std::string text) { m_files.emplace_back(std::move(label), std::move(text)); }
+    /// The next token, going on with the including file at the end of an
+    /// included one; nullopt at the end of the outermost file.
+    std::optional<PbrtToken> next();
+    const std::optional<PbrtToken>& peek();
+    size_t depth() const { return m_files.size(); }
+
+private:
+    std::vector<PbrtTokenizer> m_files;
+    std::optional<PbrtToken> m_peek;
+};
+
+/// The file a scene names (Include, Import, plymesh), or nullopt when it is
+/// not a regular file; `lookedFor` is the path tried, for messages. pbrt-v4's
+/// ResolveFilename(): relative to the main scene file's directory, also in
+/// included files (SetSearchDirectory() is called once, in src/pbrt/util/file.cpp).
+std::optional<std::string> findPbrtFile(const std::filesystem::path& searchDir, const std::string& name,
+                                        std::string& lookedFor);
 
 }  // namespace rb
