@@ -353,3 +353,17 @@ TEST_F(CliTest, ImporterErrorsAreOneLocatedLineAndLeaveNoOutput) {
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("warned.pbrt:1:1: warning: Sampler"), std::string::npos) << r.err;
 }
+
+// With stderr not a terminal (here a file), progress is plain lines: at
+// least the final one, with the count, rate and elapsed time; --quiet prints
+// nothing at all.
+TEST_F(CliTest, ProgressIsPlainLinesWhenStderrIsNotATerminal) {
+    const std::string exr = (dir / "p.exr").string();
+    RunResult r = runCli("render furnace --method path --spp 3 --resolution 8x8 -o " + exr);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("raybundle: 3/3 spp"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(" elapsed "), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no in-place redraws in a log";
+    r = runCli("render furnace --method path --spp 3 --resolution 8x8 -q -o " + exr);
+    EXPECT_EQ(r.err, "");
+}

@@ -38,7 +38,7 @@ ConvergenceSeries runOne(const std::string& sequence, int64_t iterations, const 
     std::unique_ptr<Integrator> integrator = make(sequence);
     RB_CHECK(integrator != nullptr);
     ConvergenceSeries series{sequence, integrator->describe(), {}};
-    Progress progress(sequence + " " + integrator->unitName(), iterations, 0, !quiet && stderrIsTerminal());
+    Progress progress(sequence + " " + integrator->unitName(), iterations, 0, progressMode(quiet));
     double seconds = 0;
     int64_t done = 0;
     for (int64_t target : schedule) {

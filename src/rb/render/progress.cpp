@@ -8,12 +8,18 @@ namespace rb {
 
 bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
-Progress::Progress(std::string unit, int64_t total, double seconds, bool enabled)
-    : m_unit(std::move(unit)), m_total(total), m_seconds(seconds), m_enabled(enabled),
+ProgressMode progressMode(bool quiet) {
+    if (quiet) return ProgressMode::Off;
+    return stderrIsTerminal() ? ProgressMode::Terminal : ProgressMode::Lines;
+}
+
+Progress::Progress(std::string unit, int64_t total, double seconds, ProgressMode mode)
+    : m_unit(std::move(unit)), m_total(total), m_seconds(seconds), m_mode(mode),
       m_start(std::chrono::steady_clock::now()), m_lastDraw(m_start) {}
 
 Progress::~Progress() {
-    if (m_drawn) std::fputc('\n', stderr);
+    // A line redrawn in place has no newline of its own yet.
+    if (m_drawn && m_mode == ProgressMode::Terminal) std::fputc('\n', stderr);
 }
 
 double Progress::elapsedSeconds() const {
@@ -48,8 +54,16 @@ std::string Progress::format(const std::string& unit, int64_t done, int64_t tota
 }
 
 void Progress::update(int64_t done) {
-    if (!m_enabled) return;
+    if (m_mode == ProgressMode::Off) return;
     auto now = std::chrono::steady_clock::now();
+    if (m_mode == ProgressMode::Lines) {
+        // The first line after one period, not at once: a short run prints only its final line.
+        if (now - m_lastDraw < std::chrono::duration<double>(kLinePeriodSeconds)) return;
+        m_lastDraw = now;
+        std::fprintf(stderr, "raybundle: %s\n", format(m_unit, done, m_total, elapsedSeconds(), m_seconds).c_str());
+        std::fflush(stderr);
+        return;
+    }
     if (m_drawn && now - m_lastDraw < std::chrono::milliseconds(100)) return;
     m_lastDraw = now;
     std::fprintf(stderr, "\r\033[K%s", format(m_unit, done, m_total, elapsedSeconds(), m_seconds).c_str());
@@ -58,10 +72,15 @@ void Progress::update(int64_t done) {
 }
 
 void Progress::finish(int64_t done) {
-    if (!m_enabled) return;
-    m_drawn = true;
-    m_lastDraw = {};
-    std::fprintf(stderr, "\r\033[K%s", format(m_unit, done, m_total, elapsedSeconds(), 0).c_str());
+    if (m_mode == ProgressMode::Off) return;
+    const std::string line = format(m_unit, done, m_total, elapsedSeconds(), 0);
+    if (m_mode == ProgressMode::Lines) {
+        std::fprintf(stderr, "raybundle: %s\n", line.c_str());
+    } else {
+        m_drawn = true;
+        m_lastDraw = {};
+        std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    }
     std::fflush(stderr);
 }
 

@@ -14,7 +14,7 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
     Progress progress(integrator.unitName(), settings.iterations, settings.timeSeconds,
-                      !settings.quiet && stderrIsTerminal());
+                      progressMode(settings.quiet));
     double lastWrite = 0;
     int64_t done = 0;
     int signal = 0;
