@@ -12,6 +12,7 @@ option(RB_WERROR "Treat warnings as errors" OFF)
 option(RB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(RB_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
 option(RB_FUZZ "Build the libFuzzer programs of the scene readers (clang only; fuzz/)" OFF)
 
 # Warnings apply to our targets only, through this interface library.
@@ -53,10 +54,18 @@ if(RB_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+if(RB_BUILD_PYTHON)
+  # The module is a shared library that links the static rb_* libraries.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 include(cmake/RbModule.cmake)
 add_subdirectory(src/rb)
 add_subdirectory(apps)
 add_subdirectory(fuzz)
+if(RB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(RB_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

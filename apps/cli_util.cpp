@@ -151,23 +151,4 @@ ParameterSet ParameterFlags::given() const {
     return set;
 }
 
-RunParameters resolveRun(ParameterSet commandLine, bool quiet, const std::string& scene) {
-    RunParameters run;
-    run.parameters = std::move(commandLine);
-    ParameterSet fromScene = loadRenderParameters(scene);
-    // The budget is one choice: iterations or time on the command line
-    // replace the scene's as a whole.
-    if (run.parameters.has("iterations") || run.parameters.has("time")) {
-        fromScene.erase("iterations");
-        fromScene.erase("time");
-    }
-    run.parameters.addMissing(fromScene);
-    // The loader applies the scene's own patch count (LoadOptions).
-    run.parameters.markRead("patches");
-    run.settings = applyRunParameters(run.parameters);
-    run.settings.quiet = quiet;
-    checkParameters(findMethod(run.settings.method), run.parameters);
-    return run;
-}
-
 }  // namespace rb::cli

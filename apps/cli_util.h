@@ -48,21 +48,12 @@ private:
     std::map<std::string, std::string> m_text;  ///< name -> the flag's text (stable addresses for CLI11)
 };
 
-/// The run's settings and the method's parameters for a scene: the command
-/// line over the scene file's render block (the command line wins; its
-/// iterations or time replace the scene's budget), every value checked
-/// before the scene loads.
-struct RunParameters {
-    RenderSettings settings;
-    ParameterSet parameters;
-};
-RunParameters resolveRun(ParameterSet commandLine, bool quiet, const std::string& scene);
 
-/// Fails before rendering, not after an hour of it: the path must end in
-/// `extension` and its folder must exist and be writable.
 /// A scene reader's warnings on stderr, one "raybundle: " line each.
 void printWarnings(const std::vector<std::string>& warnings);
 
+/// Fails before rendering, not after an hour of it: the path must end in
+/// `extension` and its folder must exist and be writable.
 void checkOutputPath(const std::string& flag, const std::string& path, const std::string& extension);
 
 /// Throws InputError "--flag: value is not a finite number >= lo" etc.

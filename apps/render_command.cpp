@@ -46,11 +46,7 @@ int RenderCommand::run() {
     settings.writeEveryIterations = writeEveryIterations;
     settings.writeEverySeconds = writeEverySeconds;
     const Method& method = findMethod(settings.method);
-    if (settings.iterations == 0 && settings.timeSeconds == 0) settings.iterations = method.defaultIterations;
-    // Every iteration burnt in would leave a black image.
-    if (settings.iterations > 0 && settings.burnIn >= settings.iterations)
-        throw InputError("--burn-in: " + std::to_string(settings.burnIn) + " discards all " +
-                         std::to_string(settings.iterations) + " iterations; give more iterations or less burn-in");
+    completeBudget(run);
 
     std::string sceneName = std::filesystem::path(sceneFlags.scene.substr(0, sceneFlags.scene.find(':'))).stem().string();
     if (output.empty()) output = sceneName + "-" + settings.method + ".exr";

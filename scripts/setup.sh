@@ -16,6 +16,8 @@ packages=(
   libtinygltf-dev      # glTF 2.0 scenes
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # benchmarks
+  pybind11-dev python3-dev  # the Python module
+  python3-numpy python3-pytest  # its arrays and its tests
 )
 
 missing=()

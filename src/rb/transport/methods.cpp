@@ -158,4 +158,30 @@ std::string describeParameters(const Method& method) {
     return out;
 }
 
+RunParameters resolveRun(ParameterSet given, bool quiet, const std::string& scene) {
+    RunParameters run;
+    run.parameters = std::move(given);
+    ParameterSet fromScene = loadRenderParameters(scene);
+    // The budget is one choice: iterations or time given replace the scene's as a whole.
+    if (run.parameters.has("iterations") || run.parameters.has("time")) {
+        fromScene.erase("iterations");
+        fromScene.erase("time");
+    }
+    run.parameters.addMissing(fromScene);
+    // The loader applies the scene's own patch count (LoadOptions).
+    run.parameters.markRead("patches");
+    run.settings = applyRunParameters(run.parameters);
+    run.settings.quiet = quiet;
+    checkParameters(findMethod(run.settings.method), run.parameters);
+    return run;
+}
+
+void completeBudget(RunParameters& run) {
+    RenderSettings& s = run.settings;
+    if (s.iterations == 0 && s.timeSeconds == 0) s.iterations = findMethod(s.method).defaultIterations;
+    if (s.iterations > 0 && s.burnIn >= s.iterations)
+        run.parameters.fail("burn-in", std::to_string(s.burnIn) + " discards all " + std::to_string(s.iterations) +
+                                           " iterations; give more iterations or less burn-in");
+}
+
 }  // namespace rb

@@ -60,4 +60,19 @@ std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSet
 /// `--help-method`).
 std::string describeParameters(const Method& method);
 
+/// The run's settings and the method's parameters for a scene: the values
+/// given (CLI flags, Python keywords) over the scene file's render block
+/// (the given ones win; a given iterations or time replaces the scene's
+/// budget as a whole), every value checked before the scene loads.
+struct RunParameters {
+    RenderSettings settings;
+    ParameterSet parameters;
+};
+RunParameters resolveRun(ParameterSet given, bool quiet, const std::string& scene);
+
+/// A render's budget: the method's default iterations when neither
+/// iterations nor time is set; InputError at burn-in's origin when it would
+/// discard every iteration (a black image).
+void completeBudget(RunParameters& run);
+
 }  // namespace rb
