@@ -18,6 +18,7 @@ struct RenderCommand {
     double writeEverySeconds = 0;
     std::string output, png;
     double exposure = 0;
+    std::string displayServer;  ///< HOST:PORT of a tev viewer; empty: none
 };
 
 struct InfoCommand {
@@ -32,7 +33,10 @@ struct CompareCommand {
     int run();
     CLI::App* app;
     std::string test, reference;
-    int blocks = 0;
+    int blocks = 0;  ///< 0: no block errors
+    std::string errorImage;  ///< empty: none written
+    std::string errorMode = "absolute";  ///< or "signed"
+    bool json = false;
 };
 
 struct ConvergeCommand {

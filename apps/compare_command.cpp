@@ -1,40 +1,82 @@
 #include "commands.h"
 
+#include "rb/image/image_compare.h"
 #include "rb/image/image_io.h"
 
 #include "rb/core/error.h"
 
-#include <cmath>
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
+#include <string>
 
 namespace rb::cli {
 
 CompareCommand::CompareCommand(CLI::App& parent) {
-    app = parent.add_subcommand("compare", "Error of image A against reference B (EXR or PFM)");
+    app = parent.add_subcommand("compare", "Error of image A against reference B (EXR, PFM, PNG or Radiance HDR); "
+                                           "see docs/compare.md");
     app->add_option("A", test, "Image to judge")->required();
     app->add_option("B", reference, "Reference image")->required();
     app->add_option("--blocks", blocks, "Also the signed relative error of every NxN-pixel block: the worst one, "
                                         "and how many are off by more than 1% and 2%");
+    CLI::Option* image = app->add_option("--error-image", errorImage,
+                                         "Write the per-pixel relative error (A-B)/max(|B|, eps) to this EXR, "
+                                         "eps = 0.01 x the mean of |B|");
+    app->add_option("--error", errorMode, "The error image's values: absolute (default) or signed")
+        ->check(CLI::IsMember({"absolute", "signed"}))
+        ->needs(image);
+    app->add_flag("--json", json, "Print the results as one JSON object on stdout instead of text");
 }
 
 int CompareCommand::run() {
-    Film a = readImage(test), b = readImage(reference);
-    ImageErrors e = compareImages(a, b);
-    std::printf("relative L1  %.6g\nRMSE         %.6g\nrelMSE       %.6g\n", e.relativeL1, e.rmse, e.relMse);
-    if (blocks == 0) return 0;
     if (blocks < 0) throw InputError("--blocks: must be >= 1, got " + std::to_string(blocks));
-    std::vector<BlockError> errors = blockErrors(a, b, blocks);
-    if (errors.empty()) throw InputError("--blocks: no " + std::to_string(blocks) + "x" + std::to_string(blocks) +
-                                         " block fits the image with a non-black reference");
-    const BlockError* worst = &errors.front();
-    int over1 = 0, over2 = 0;
-    for (const BlockError& be : errors) {
-        if (std::fabs(be.relative) > std::fabs(worst->relative)) worst = &be;
-        over1 += std::fabs(be.relative) > 0.01;
-        over2 += std::fabs(be.relative) > 0.02;
+    if (!errorImage.empty() && (errorImage.size() < 4 || errorImage.compare(errorImage.size() - 4, 4, ".exr") != 0))
+        throw InputError(FileLoc{errorImage}, "--error-image: the error image is an OpenEXR, give it a .exr name");
+    const Film a = readImage(test), b = readImage(reference);
+    if (a.width() != b.width() || a.height() != b.height())
+        throw InputError(FileLoc{test}, "image is " + std::to_string(a.width()) + "x" + std::to_string(a.height()) +
+                                            " but reference " + reference + " is " + std::to_string(b.width()) + "x" +
+                                            std::to_string(b.height()));
+    const ImageErrors e = compareImages(a, b);
+    BlockSummary summary;
+    if (blocks > 0) summary = summarizeBlocks(a, b, blocks);
+    const ErrorSign sign = errorMode == "signed" ? ErrorSign::Signed : ErrorSign::Absolute;
+    const double epsilon = relativeErrorEpsilon(b);
+    // The image first: a failed write leaves neither it nor a report.
+    if (!errorImage.empty()) writeExr(errorImage, relativeErrorImage(a, b, sign));
+
+    if (json) {
+        // Infinite or NaN numbers (a black reference, NaN pixels) print as null.
+        nlohmann::ordered_json out{{"test", test},
+                                   {"reference", reference},
+                                   {"width", a.width()},
+                                   {"height", a.height()},
+                                   {"relative_l1", e.relativeL1},
+                                   {"rmse", e.rmse},
+                                   {"rel_mse", e.relMse},
+                                   {"mean_abs_error", e.meanAbsError},
+                                   {"max_abs_error", e.maxAbsError}};
+        out["blocks"] = nullptr;
+        if (blocks > 0)
+            out["blocks"] = {{"size", summary.size},
+                             {"count", summary.count},
+                             {"worst", {{"x", summary.worst.x}, {"y", summary.worst.y},
+                                        {"relative", summary.worst.relative}}},
+                             {"over_1_percent", summary.over1Percent},
+                             {"over_2_percent", summary.over2Percent}};
+        out["error_image"] = nullptr;
+        if (!errorImage.empty())
+            out["error_image"] = {{"path", errorImage}, {"mode", errorMode}, {"epsilon", epsilon}};
+        std::printf("%s\n", out.dump(2).c_str());
+        return 0;
     }
-    std::printf("blocks       %zu of %dx%d\nworst block  %+.4f at (%d, %d)\nover 1%%      %d\nover 2%%      %d\n",
-                errors.size(), blocks, blocks, worst->relative, worst->x, worst->y, over1, over2);
+    std::printf("relative L1  %.6g\nRMSE         %.6g\nrelMSE       %.6g\n", e.relativeL1, e.rmse, e.relMse);
+    if (blocks > 0)
+        std::printf("blocks       %zu of %dx%d\nworst block  %+.4f at (%d, %d)\nover 1%%      %d\nover 2%%      %d\n",
+                    summary.count, blocks, blocks, summary.worst.relative, summary.worst.x, summary.worst.y,
+                    summary.over1Percent, summary.over2Percent);
+    if (!errorImage.empty())
+        std::printf("error image  %s (%s, epsilon %.6g)\n", errorImage.c_str(), errorMode.c_str(), epsilon);
     return 0;
 }
 

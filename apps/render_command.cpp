@@ -2,7 +2,9 @@
 
 #include "rb/core/error.h"
 #include "rb/image/image_io.h"
+#include "rb/render/display_server.h"
 #include "rb/render/interrupt.h"
+#include "rb/render/progress.h"
 #include "rb/render/render_loop.h"
 
 #include <tbb/global_control.h>
@@ -10,6 +12,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <unistd.h>
 
@@ -25,6 +28,8 @@ RenderCommand::RenderCommand(CLI::App& parent) {
     app->add_option("-o,--output", output, "Output EXR (linear); default <scene>-<method>.exr");
     app->add_option("--png", png, "Also write an sRGB PNG");
     app->add_option("--exposure", exposure, "PNG exposure in stops");
+    app->add_option("--display-server", displayServer,
+                    "Show the image in the tev viewer at HOST:PORT as it renders (tev listens on 127.0.0.1:14158)");
 }
 
 int RenderCommand::run() {
@@ -34,6 +39,7 @@ int RenderCommand::run() {
     if (writeEveryIterations < 0) throw InputError("--write-every: must be >= 0");
     if (app->count("--spp") > 0 && spp < 1) throw InputError("--spp: must be >= 1, got " + std::to_string(spp));
     if (app->count("--output") > 0 && output.empty()) throw InputError("--output: the file name is empty");
+    if (app->count("--display-server") > 0) parseHostPort("--display-server", displayServer);
     ParameterSet commandLine = parameterFlags.given();
     if (spp > 0) {
         const ParameterSpec& iterations = specNamed(runParameters(), "iterations");
@@ -72,8 +78,23 @@ int RenderCommand::run() {
         if (!png.empty()) writePng(png, image, float(exposure), &outputs);
         outputs.commit();
     };
+    // Live view: the image after the first iteration, about once a second,
+    // and the final one; named as the output file. Any failure is one
+    // warning and the render goes on; the image sent is only read.
+    // On a terminal the warning replaces the progress line drawn in place;
+    // the next redraw starts below it.
+    const bool redrawn = progressMode(settings.quiet) == ProgressMode::Terminal;
+    DisplayServer display("--display-server", [redrawn](const std::string& line) {
+        std::fprintf(stderr, "%s%s\n", redrawn ? "\r\033[K" : "", line.c_str());
+    });
+    std::function<void(const Film&, int64_t)> sendToDisplay;
+    const std::string displayName = std::filesystem::path(output).filename().string();
+    if (app->count("--display-server") > 0 && display.connect(displayServer))
+        sendToDisplay = [&](const Film& image, int64_t) { display.send(image, displayName); };
     const InterruptGuard interrupts;
-    RenderStats stats = runProgressive(*integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); });
+    RenderStats stats = runProgressive(
+        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); }, sendToDisplay);
+    if (sendToDisplay) sendToDisplay(integrator->image(), stats.iterations);
     if (stats.signal != 0) {
         // Stopped between iterations: with progressive output the image so far
         // is as valid as any progressive write; without, nothing is written.

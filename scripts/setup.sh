@@ -9,12 +9,14 @@ packages=(
   libtbb-dev           # threads (oneTBB)
   libopenexr-dev libimath-dev  # EXR images
   libpng-dev           # PNG images
+  libstb-dev           # PNG and Radiance HDR reading (stb_image; compare's references)
   nlohmann-json3-dev   # JSON scenes
   libcli11-dev         # command line
   libpcg-cpp-dev       # PCG32 random numbers
   libtinyobjloader-dev # OBJ/MTL meshes
   libtinygltf-dev      # glTF 2.0 scenes
   libgtest-dev libgmock-dev  # tests
+  openimageio-tools    # tests only: idiff, the cross-check of compare's RMSE and mean error
   libbenchmark-dev     # benchmarks
   pybind11-dev python3-dev  # the Python module
   python3-numpy python3-pytest  # its arrays and its tests

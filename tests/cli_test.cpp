@@ -367,3 +367,282 @@ TEST_F(CliTest, ProgressIsPlainLinesWhenStderrIsNotATerminal) {
     r = runCli("render furnace --method path --spp 3 --resolution 8x8 -q -o " + exr);
     EXPECT_EQ(r.err, "");
 }
+
+// `compare`: --json, --error-image, PNG and HDR references, and agreement
+// with OpenImageIO's idiff (docs/compare.md).
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct CompareRun {
+    int exitCode;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// `command` through sh, with stdout and stderr captured.
+CompareRun runShell(const std::string& command) {
+    const fs::path base = fs::temp_directory_path() / ("rb_cli_cmp_" + std::to_string(::getpid()));
+    const std::string out = base.string() + ".out", err = base.string() + ".err";
+    const int status = std::system((command + " >" + out + " 2>" + err).c_str());
+    CompareRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+}
+
+CompareRun runCompare(const std::string& args) { return runShell(std::string(RB_CLI_PATH) + " compare " + args); }
+
+rb::Film film2x2(rb::Rgb a, rb::Rgb b, rb::Rgb c, rb::Rgb d) {
+    rb::Film f(2, 2);
+    f.at(0, 0) = a;
+    f.at(1, 0) = b;
+    f.at(0, 1) = c;
+    f.at(1, 1) = d;
+    return f;
+}
+
+}  // namespace
+
+TEST_F(CliTest, CompareJsonHasTheDocumentedKeysAndValues) {
+    // Mean |B| = 1, so ε = 0.01; differences 0.5, 0, -0.5 | 0, 1, -1 | 0.02, 0, 0 | 0, -0.5, 1.5.
+    const std::string a = (dir / "a.exr").string(), b = (dir / "b.exr").string(), err = (dir / "err.exr").string();
+    rb::writeExr(a, film2x2({1.5f, 1, 0.5f}, {2, 3, 1}, {0.02f, 0, 0}, {0.5f, 0.5f, 3}));
+    rb::writeExr(b, film2x2({1, 1, 1}, {2, 2, 2}, {0, 0, 0}, {0.5f, 1, 1.5f}));
+    CompareRun r = runCompare(a + " " + b + " --json --blocks 1 --error-image " + err + " --error signed");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const char* key : {"test", "reference", "width", "height", "relative_l1", "rmse", "rel_mse", "mean_abs_error",
+                            "max_abs_error", "blocks", "error_image"})
+        EXPECT_TRUE(j.contains(key)) << key << " in " << r.out;
+    EXPECT_EQ(j["width"], 2);
+    EXPECT_EQ(j["height"], 2);
+    EXPECT_NEAR(j["relative_l1"].get<double>(), 5.02 / 12.0, 1e-7);
+    EXPECT_NEAR(j["rmse"].get<double>(), std::sqrt((0.25 * 3 + 1 + 1 + 0.0004 + 2.25) / 12.0), 1e-7);
+    EXPECT_NEAR(j["mean_abs_error"].get<double>(), 5.02 / 12.0, 1e-7);
+    EXPECT_NEAR(j["max_abs_error"].get<double>(), 1.5, 1e-7);
+    // 1x1 blocks, Σ(A - B) / ΣB: the black one is skipped; (0, 0) and (1, 0) are 0, (1, 1) is +1/3.
+    const nlohmann::json& blocks = j["blocks"];
+    EXPECT_EQ(blocks["size"], 1);
+    EXPECT_EQ(blocks["count"], 3);
+    EXPECT_EQ(blocks["worst"]["x"], 1);
+    EXPECT_EQ(blocks["worst"]["y"], 1);
+    EXPECT_NEAR(blocks["worst"]["relative"].get<double>(), 1.0 / 3.0, 1e-7);
+    EXPECT_EQ(blocks["over_1_percent"], 1);
+    EXPECT_EQ(blocks["over_2_percent"], 1);
+    EXPECT_EQ(j["error_image"]["mode"], "signed");
+    EXPECT_NEAR(j["error_image"]["epsilon"].get<double>(), 0.01, 1e-9);
+    // The signed error image: (A - B) / max(|B|, ε).
+    const rb::Film e = rb::readImage(err);
+    const rb::Film expected = film2x2({0.5f, 0, -0.5f}, {0, 0.5f, -0.5f}, {2, 0, 0}, {0, -0.5f, 1});
+    for (size_t i = 0; i < 4; ++i)
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(e[i][c], expected[i][c], 1e-6) << i << " " << c;
+    // Without --blocks and --error-image both keys are null; absolute is the default.
+    r = runCompare(a + " " + b + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(nlohmann::json::parse(r.out)["blocks"].is_null()) << r.out;
+    EXPECT_TRUE(nlohmann::json::parse(r.out)["error_image"].is_null()) << r.out;
+    ASSERT_EQ(runCompare(a + " " + b + " --error-image " + err).exitCode, 0);
+    EXPECT_NEAR(rb::readImage(err).at(0, 0).b, 0.5f, 1e-6);
+    for (const auto& f : fs::directory_iterator(dir))
+        EXPECT_EQ(f.path().filename().string().find(".tmp"), std::string::npos) << f.path();
+}
+
+TEST_F(CliTest, CompareTextKeepsItsFirstThreeLines) {
+    const std::string a = (dir / "a.exr").string(), b = (dir / "b.exr").string();
+    rb::writeExr(a, film2x2({1.5f, 1, 0.5f}, {2, 3, 1}, {0.02f, 0, 0}, {0.5f, 0.5f, 3}));
+    rb::writeExr(b, film2x2({1, 1, 1}, {2, 2, 2}, {0, 0, 0}, {0.5f, 1, 1.5f}));
+    CompareRun r = runCompare(a + " " + b);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out, "relative L1  0.418333\nRMSE         0.645523\nrelMSE       0.189742\n");
+    r = runCompare(a + " " + b + " --blocks 1");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("relative L1  0.418333\nRMSE         0.645523\nrelMSE       0.189742\nblocks       3 of 1x1\n"
+                          "worst block  +0.3333 at (1, 1)\nover 1%      1\nover 2%      1\n", 0), 0u) << r.out;
+}
+
+TEST_F(CliTest, CompareReadsPngAndHdrReferences) {
+    rb::Film film(8, 8);
+    for (size_t i = 0; i < film.size(); ++i) film[i] = rb::Rgb(float(i) / 64.0f, 0.25f, 0.75f);
+    const std::string exr = (dir / "a.exr").string(), png = (dir / "a.png").string();
+    rb::writeExr(exr, film);
+    rb::writePng(png, film);
+    CompareRun r = runCompare(exr + " " + png + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    // 8-bit quantisation only: under half a code, in linear terms well below 1%.
+    EXPECT_LT(nlohmann::json::parse(r.out)["relative_l1"].get<double>(), 0.01) << r.out;
+    std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n";
+    hdr += std::string("\x80\x40\x20\x81\x80\x80\x80\x81", 8);  // (1, 0.5, 0.25) and (1, 1, 1)
+    const std::string h = write("b.hdr", hdr);
+    const std::string one = (dir / "one.exr").string();
+    rb::Film pair(2, 1);
+    pair.at(0, 0) = rb::Rgb(1, 0.5f, 0.25f);
+    pair.at(1, 0) = rb::Rgb(1);
+    rb::writeExr(one, pair);
+    r = runCompare(one + " " + h + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["rmse"].get<double>(), 0.0) << r.out;
+}
+
+TEST_F(CliTest, CompareBadInputsAreOneNamedLine) {
+    const std::string a = (dir / "a.exr").string(), small = (dir / "small.exr").string();
+    rb::writeExr(a, rb::Film(4, 4));
+    rb::writeExr(small, rb::Film(2, 2));
+    expectInputError("compare " + a + " " + (dir / "missing.exr").string(), {"missing.exr"});
+    expectInputError("compare " + a + " " + small, {"a.exr", "small.exr", "4x4", "2x2"});
+    expectInputError("compare " + a + " " + write("garbage.hdr", "#?RADIANCE\nnot a header"), {"garbage.hdr"});
+    expectInputError("compare " + a + " " + write("cut.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16)),
+                     {"cut.png", "PNG"});
+    expectInputError("compare " + a + " " + write("x.txt", "hello"), {"x.txt", "PNG or Radiance HDR"});
+    expectInputError("compare " + a + " /dev/zero", {"/dev/zero", "not a regular file"});
+    expectInputError("compare " + a + " " + a + " --error signed", {"--error"});
+    expectInputError("compare " + a + " " + a + " --error-image " + (dir / "e.exr").string() + " --error relative",
+                     {"--error"});
+    expectInputError("compare " + a + " " + a + " --error-image " + (dir / "e.png").string(), {"e.png", ".exr"});
+    expectInputError("compare " + a + " " + a + " --error-image " + (dir / "no" / "e.exr").string(), {"e.exr"});
+    expectInputError("compare " + a + " " + a + " --blocks -1", {"--blocks"});
+}
+
+// RMSE, mean and max absolute error agree with OpenImageIO's idiff, which
+// averages |A - B| and (A - B)^2 over all pixels and channels as we do.
+TEST_F(CliTest, CompareAgreesWithIdiff) {
+    if (std::system("command -v idiff >/dev/null 2>&1") != 0)
+        GTEST_SKIP() << "idiff (Debian openimageio-tools, a test-only dependency in scripts/setup.sh) is not installed";
+    const std::string a = (dir / "a.exr").string(), b = (dir / "b.exr").string();
+    for (const auto& [out, seed] : {std::pair{a, 1}, std::pair{b, 2}}) {
+        const RunResult r = runCli("render cornell --method path --spp 4 --resolution 24x16 -q --seed " +
+                                   std::to_string(seed) + " -o " + out);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+    const CompareRun ours = runCompare(a + " " + b + " --json");
+    ASSERT_EQ(ours.exitCode, 0) << ours.err;
+    const nlohmann::json j = nlohmann::json::parse(ours.out);
+    // idiff exits non-zero when the images differ; only its report matters.
+    const CompareRun theirs = runShell("idiff " + a + " " + b);
+    auto figure = [&](const std::string& label) {
+        const size_t at = theirs.out.find(label);
+        if (at == std::string::npos) return double(NAN);
+        return std::stod(theirs.out.substr(at + label.size()));
+    };
+    const double mean = figure("Mean error = "), rms = figure("RMS error = "), peak = figure("Max error  = ");
+    ASSERT_FALSE(std::isnan(mean) || std::isnan(rms) || std::isnan(peak)) << theirs.out << theirs.err;
+    ASSERT_GT(rms, 0.0) << theirs.out;
+    // idiff prints six significant digits: up to 5e-6 relative of rounding.
+    EXPECT_NEAR(j["rmse"].get<double>() / rms, 1.0, 1e-5) << theirs.out << ours.out;
+    EXPECT_NEAR(j["mean_abs_error"].get<double>() / mean, 1.0, 1e-5) << theirs.out << ours.out;
+    EXPECT_NEAR(j["max_abs_error"].get<double>() / peak, 1.0, 1e-5) << theirs.out << ours.out;
+}
+
+// --display-server: a viewer that is missing or goes away is one warning
+// line; the render goes on, exits 0 and writes the same image as without it.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <stdexcept>
+#include <sys/socket.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+/// Listens on 127.0.0.1 (any free port) and, in a thread, accepts one
+/// connection, reads until one whole tev packet (uint32 little-endian length
+/// first, tev src/Ipc.cpp) has arrived, and closes: a viewer quitting
+/// mid-render.
+class ClosingViewer {
+public:
+    ClosingViewer() {
+        m_listen = ::socket(AF_INET, SOCK_STREAM, 0);
+        sockaddr_in addr{};
+        addr.sin_family = AF_INET;
+        addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        if (::bind(m_listen, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(m_listen, 1) != 0)
+            throw std::runtime_error("cannot listen");
+        socklen_t len = sizeof addr;
+        ::getsockname(m_listen, reinterpret_cast<sockaddr*>(&addr), &len);
+        port = ntohs(addr.sin_port);
+        m_thread = std::thread([this] {
+            const int fd = ::accept(m_listen, nullptr, nullptr);
+            if (fd < 0) return;
+            std::vector<unsigned char> got;
+            unsigned char chunk[4096];
+            while (got.size() < 4 || got.size() < (uint32_t(got[0]) | uint32_t(got[1]) << 8 |
+                                                   uint32_t(got[2]) << 16 | uint32_t(got[3]) << 24)) {
+                const ssize_t n = ::recv(fd, chunk, sizeof chunk, 0);
+                if (n <= 0) break;
+                got.insert(got.end(), chunk, chunk + n);
+            }
+            firstType = got.size() > 4 ? got[4] : -1;
+            ::close(fd);
+        });
+    }
+    ~ClosingViewer() {
+        ::shutdown(m_listen, SHUT_RDWR);  // wakes an accept() nobody came to
+        if (m_thread.joinable()) m_thread.join();
+        ::close(m_listen);
+    }
+    int port = 0;
+    int firstType = -2;  ///< the first packet's type byte; written by the thread
+    void join() {
+        ::shutdown(m_listen, SHUT_RDWR);
+        if (m_thread.joinable()) m_thread.join();
+    }
+
+private:
+    int m_listen = -1;
+    std::thread m_thread;
+};
+
+/// A loopback port just freed, where nobody listens.
+int freePort() {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+    socklen_t len = sizeof addr;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+    ::close(fd);
+    return ntohs(addr.sin_port);
+}
+
+}  // namespace
+
+TEST_F(CliTest, DisplayServerThatClosesMidRenderIsOneWarningAndTheSameImage) {
+    const std::string out = (dir / "out.exr").string(), ref = (dir / "ref.exr").string();
+    const std::string common = "render furnace --method path --spp 20 --resolution 16x16 --seed 3 -q ";
+    ClosingViewer viewer;
+    const std::string address = "127.0.0.1:" + std::to_string(viewer.port);
+    RunResult r = runCli(common + "--display-server " + address + " -o " + out);
+    viewer.join();
+    EXPECT_EQ(viewer.firstType, 4) << "the first packet is tev's CreateImage";
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("raybundle: warning: --display-server " + address + ": ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("rendering goes on without it"), std::string::npos) << r.err;
+    ASSERT_EQ(runCli(common + "-o " + ref).exitCode, 0);
+    EXPECT_EQ(rb::readImage(out).pixels(), rb::readImage(ref).pixels());
+}
+
+TEST_F(CliTest, DisplayServerRefusedIsOneWarningAndTheRenderIsWritten) {
+    const std::string out = (dir / "out.exr").string();
+    const std::string address = "127.0.0.1:" + std::to_string(freePort());
+    RunResult r = runCli("render furnace --method path --spp 4 --resolution 8x8 -q --display-server " + address +
+                         " -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("raybundle: warning: --display-server " + address + ": cannot connect: ", 0), 0u) << r.err;
+    EXPECT_GT(rb::readImage(out).width(), 0);
+}
+
+TEST_F(CliTest, DisplayServerBadValueIsAnInputError) {
+    const std::string out = " -q -o " + (dir / "a.exr").string();
+    for (const char* bad : {"localhost", "localhost:abc", "localhost:0", "localhost:65536", ":14158"})
+        expectInputError("render furnace --resolution 8x8 --spp 1 --display-server " + std::string(bad) + out,
+                         {"--display-server", bad, "HOST:PORT"});
+}

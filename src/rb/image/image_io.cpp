@@ -129,7 +129,10 @@ Film readImage(const std::string& path) {
     if (byte(0) == 0x76 && byte(1) == 0x2f && byte(2) == 0x31 && byte(3) == 0x01) return detail::decodeExr(bytes, path);
     if (byte(0) == 'P' && (byte(1) == 'F' || byte(1) == 'f') && std::isspace(int(byte(2))))
         return decodePfm(bytes, path);
-    throw InputError(FileLoc{path}, "not an OpenEXR or PFM image (unrecognised first bytes)");
+    static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPng, 8) == 0) return detail::decodePng(bytes, path);
+    if (byte(0) == '#' && byte(1) == '?') return detail::decodeHdr(bytes, path);  // #?RADIANCE or #?RGBE
+    throw InputError(FileLoc{path}, "not an OpenEXR, PFM, PNG or Radiance HDR image (unrecognised first bytes)");
 }
 
 namespace {
@@ -166,11 +169,13 @@ ImageErrors compareImages(const Film& test, const Film& reference) {
     requireSameSize(test, reference);
     ImageErrors errors;
     if (test.size() == 0) return errors;
-    double absDiff = 0, absRef = 0, sqDiff = 0, relSq = 0;
+    double absDiff = 0, absRef = 0, sqDiff = 0, relSq = 0, maxAbs = 0;
     for (size_t i = 0; i < test.size(); ++i) {
         for (int c = 0; c < 3; ++c) {
             double t = double(test[i][c]), r = double(reference[i][c]), d = t - r;
             absDiff += std::fabs(d);
+            // NaN-propagating: a NaN pixel makes the maximum NaN, as it does the sums.
+            if (!(std::fabs(d) <= maxAbs)) maxAbs = std::fabs(d);
             absRef += std::fabs(r);
             sqDiff += d * d;
             relSq += d * d / (r * r + 1e-2);
@@ -181,6 +186,8 @@ ImageErrors compareImages(const Film& test, const Film& reference) {
     errors.relativeL1 = absRef > 0 ? absDiff / absRef : (absDiff > 0 ? double(INFINITY) : 0.0);
     errors.rmse = std::sqrt(sqDiff / n);
     errors.relMse = relSq / n;
+    errors.meanAbsError = absDiff / n;
+    errors.maxAbsError = maxAbs;
     return errors;
 }
 

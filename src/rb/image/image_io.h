@@ -15,7 +15,10 @@ namespace rb {
 void writeExr(const std::string& path, const Film& film, AtomicFileSet* together = nullptr);
 /// 8-bit sRGB PNG after scaling by 2^exposureStops and clamping to [0,1].
 void writePng(const std::string& path, const Film& film, float exposureStops = 0.0f, AtomicFileSet* together = nullptr);
-/// Reads an OpenEXR (RGB channels) or a PFM (colour "PF" or grey "Pf"), chosen by content.
+/// Reads an OpenEXR (RGB channels), a PFM (colour "PF" or grey "Pf"), a PNG
+/// (8 or 16 bits, decoded from sRGB to linear with the exact curve, alpha
+/// ignored) or a Radiance HDR (RGBE), chosen by content. Throws InputError
+/// naming the path for anything else: a missing, truncated or garbled file.
 Film readImage(const std::string& path);
 
 /// Error metrics of `test` against `reference`, over all pixels and channels.
@@ -23,6 +26,8 @@ struct ImageErrors {
     double relativeL1 = 0;  ///< Σ|t - r| / Σ|r|, the paper's L1 error
     double rmse = 0;        ///< sqrt(mean (t - r)^2)
     double relMse = 0;      ///< mean (t - r)^2 / (r^2 + 1e-2)
+    double meanAbsError = 0;  ///< mean |t - r|, idiff's "Mean error"
+    double maxAbsError = 0;   ///< max |t - r|, idiff's "Max error"
 };
 /// Throws InputError if the sizes differ.
 ImageErrors compareImages(const Film& test, const Film& reference);

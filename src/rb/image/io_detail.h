@@ -25,6 +25,14 @@ std::vector<char> encodePng(const Film& film, float exposureStops);
 
 /// The sRGB OETF (IEC 61966-2-1), exact piecewise form, for linear v in [0, 1].
 float srgbEncode(float v);
+/// The inverse, sRGB EOTF (IEC 61966-2-1), exact piecewise form, for a code in [0, 1].
+double srgbDecode(double code);
+/// Decodes PNG bytes (8 or 16 bits, grey or RGB, alpha ignored) with the exact
+/// sRGB curve to linear; throws InputError naming `path`.
+Film decodePng(const std::vector<char>& bytes, const std::string& path);
+/// Decodes Radiance RGBE (.hdr) bytes to linear floats; throws InputError naming `path`.
+Film decodeHdr(const std::vector<char>& bytes, const std::string& path);
+
 /// Linear value -> 8-bit sRGB code: clamp to [0, 1], encode, round to nearest.
 /// NaN maps to 0 so a broken pixel is visible as black, not undefined behaviour.
 unsigned char toSrgb8(float linear);

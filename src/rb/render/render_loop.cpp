@@ -1,5 +1,6 @@
 #include "rb/render/render_loop.h"
 
+#include "rb/render/budget.h"
 #include "rb/render/interrupt.h"
 #include "rb/render/progress.h"
 
@@ -8,14 +9,15 @@
 namespace rb {
 
 RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
-                           const std::function<void(const Film&, int64_t)>& checkpoint) {
+                           const std::function<void(const Film&, int64_t)>& checkpoint,
+                           const std::function<void(const Film&, int64_t)>& display, double displayPeriodSeconds) {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
     Progress progress(integrator.unitName(), settings.iterations, settings.timeSeconds,
                       progressMode(settings.quiet));
-    double lastWrite = 0;
+    double lastWrite = 0, lastDisplay = 0;
     int64_t done = 0;
     int signal = 0;
     // At least one iteration, so a tiny --time still produces an image.
@@ -24,9 +26,7 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
         ++done;
         progress.update(done);
         if ((signal = interruptSignal()) != 0) break;
-        if (settings.iterations > 0 && done >= settings.iterations) break;
-        if (settings.timeSeconds > 0 && elapsed() >= settings.timeSeconds) break;
-        if (settings.iterations <= 0 && settings.timeSeconds <= 0) break;
+        if (budgetReached(settings, done, elapsed())) break;
         if (checkpoint) {
             bool byCount = settings.writeEveryIterations > 0 && done % settings.writeEveryIterations == 0;
             bool byTime = settings.writeEverySeconds > 0 && elapsed() - lastWrite >= settings.writeEverySeconds;
@@ -34,6 +34,12 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
                 checkpoint(integrator.image(), done);
                 lastWrite = elapsed();
             }
+        }
+        // From the end of the previous send, so a slow link to the viewer
+        // leaves the render at least displayPeriodSeconds between sends.
+        if (display && (done == 1 || elapsed() - lastDisplay >= displayPeriodSeconds)) {
+            display(integrator.image(), done);
+            lastDisplay = elapsed();
         }
     }
     progress.finish(done);

@@ -19,7 +19,13 @@ struct RenderStats {
 /// for the final image, which the caller takes from integrator.image().
 /// Under an InterruptGuard, a SIGINT or SIGTERM ends the run after the
 /// iteration in progress (RenderStats::signal).
+/// `display(image, iterationsDone)`, for a live viewer (display_server.h), is
+/// called after the first iteration and then after the first iteration that
+/// ends `displayPeriodSeconds` or more after the previous call returned;
+/// like checkpoint, never for the final image.
 RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
-                           const std::function<void(const Film&, int64_t)>& checkpoint = {});
+                           const std::function<void(const Film&, int64_t)>& checkpoint = {},
+                           const std::function<void(const Film&, int64_t)>& display = {},
+                           double displayPeriodSeconds = 1);
 
 }  // namespace rb

@@ -3,7 +3,7 @@
 #include "rb/core/error.h"
 #include "rb/scene/formats/json_positions.h"
 #include "rb/scene/loader.h"
-#include "rb/scene/test_files.h"
+#include "rb/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include "rb/scene/loader.h"
 #include "rb/scene/builtin/sphere_flake.h"
 #include "rb/scene/builtin/terrain.h"
-#include "rb/scene/test_files.h"
+#include "rb/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include "rb/scene/formats/ply_reader.h"
 #include "rb/scene/formats/text_file.h"
 #include "rb/scene/shapes.h"
-#include "rb/scene/test_files.h"
+#include "rb/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

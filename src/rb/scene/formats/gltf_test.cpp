@@ -4,7 +4,7 @@
 #include "rb/scene/builder.h"
 #include "rb/scene/formats/gltf_import.h"
 #include "rb/scene/loader.h"
-#include "rb/scene/test_files.h"
+#include "rb/testing/temp_dir.h"
 #include "rb/testing/errors.h"
 
 #include <gtest/gtest.h>

@@ -6,7 +6,7 @@
 #include "rb/scene/formats/pbrt_scene.h"
 #include "rb/scene/formats/text_file.h"
 #include "rb/scene/loader.h"
-#include "rb/scene/test_files.h"
+#include "rb/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Test helper: a fresh temporary directory to write scene files into.
+// Test helper: a fresh temporary directory to write input files into (scenes, images).
 
 #include <unistd.h>
 
@@ -14,7 +14,7 @@ public:
     explicit TempDir(const std::string& tag) {
         static int counter = 0;
         m_dir = std::filesystem::temp_directory_path() /
-                ("rb_scene_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+                ("rb_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
         std::filesystem::remove_all(m_dir);
         std::filesystem::create_directories(m_dir);
     }
