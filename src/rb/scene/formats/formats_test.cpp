@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cstring>
 
 using namespace rb;
@@ -218,6 +221,65 @@ TEST(Ply, AsciiAndBinaryLoadTheSameTriangles) {
     auto sa = loadScene(d.write("a.ply", ascii)), sb = loadScene(d.write("b.ply", bin));
     expectSamePatches(*sa, *sb);
     EXPECT_EQ(sa->patches().size(), 3u);   // a triangle plus a fanned quad
+}
+
+// A grid of a few thousand triangles written as ASCII and in both binary byte
+// orders (with normals, a ushort face count field and int indices) reads
+// back the same in all three; a big-endian file read as little-endian would not.
+TEST(Ply, BothBinaryByteOrdersReadLikeAscii) {
+    constexpr int n = 40;   // 41² vertices, 2·40² = 3200 triangles
+    std::vector<Vec3> pos;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) pos.push_back({float(i) * 0.25f, float(j) * 0.5f + 0.125f, float(i * j) / 7.0f});
+    std::vector<std::array<int, 3>> tris;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const int a = j * (n + 1) + i;
+            tris.push_back({a, a + 1, a + n + 2});
+            tris.push_back({a, a + n + 2, a + n + 1});
+        }
+    const auto header = [&](const std::string& format) {
+        return "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(pos.size()) +
+               "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+               "property float nz\nelement face " + std::to_string(tris.size()) +
+               "\nproperty list ushort int vertex_indices\nend_header\n";
+    };
+    const auto bytes = [](const void* p, size_t size, bool big) {
+        std::string b(static_cast<const char*>(p), size);
+        if (big) std::reverse(b.begin(), b.end());
+        return b;
+    };
+    std::string ascii = header("ascii"), le = header("binary_little_endian"), be = header("binary_big_endian");
+    for (const Vec3& p : pos) {
+        char line[128];
+        std::snprintf(line, sizeof line, "%.9g %.9g %.9g 0 0 1\n", double(p.x), double(p.y), double(p.z));
+        ascii += line;
+        for (float c : {p.x, p.y, p.z, 0.0f, 0.0f, 1.0f}) {
+            le += bytes(&c, 4, false);
+            be += bytes(&c, 4, true);
+        }
+    }
+    for (const auto& t : tris) {
+        ascii += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+        const uint16_t three = 3;
+        le += bytes(&three, 2, false);
+        be += bytes(&three, 2, true);
+        for (int v : t) {
+            le += bytes(&v, 4, false);
+            be += bytes(&v, 4, true);
+        }
+    }
+    const PlyMesh a = parsePly("a.ply", ascii), l = parsePly("l.ply", le), b = parsePly("b.ply", be);
+    ASSERT_EQ(a.faces.size(), 3200u);
+    EXPECT_EQ(l.positions, a.positions);
+    EXPECT_EQ(b.positions, a.positions);
+    EXPECT_EQ(b.normals, a.normals);
+    EXPECT_EQ(l.faces, a.faces);
+    EXPECT_EQ(b.faces, a.faces);
+    // The same big-endian bytes declared little-endian are not this mesh.
+    std::string wrong = be;
+    wrong.replace(wrong.find("binary_big_endian"), 17, "binary_little_endian");
+    EXPECT_THROW(parsePly("w.ply", wrong), InputError);
 }
 
 TEST(Ply, BeethovenDataLoads) {

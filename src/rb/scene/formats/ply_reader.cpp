@@ -58,11 +58,11 @@ std::vector<std::string> splitWords(const std::string& line) {
     return w;
 }
 
-// Reads little-endian binary values with bounds checks.
+// Reads binary values of either byte order with bounds checks.
 class BinaryCursor {
 public:
-    BinaryCursor(const std::string& label, const std::string& bytes, size_t pos)
-        : m_label(label), m_bytes(bytes), m_pos(pos) {}
+    BinaryCursor(const std::string& label, const std::string& bytes, size_t pos, bool bigEndian)
+        : m_label(label), m_bytes(bytes), m_pos(pos), m_bigEndian(bigEndian) {}
     double read(PlyType t, const char* what) {
         const size_t n = typeSize(t);
         if (m_pos + n > m_bytes.size())
@@ -71,7 +71,8 @@ public:
         std::memcpy(b, m_bytes.data() + m_pos, n);
         m_pos += n;
         uint64_t u = 0;
-        for (size_t i = 0; i < n; ++i) u |= uint64_t(b[i]) << (8 * i);
+        // Assembled by shifts, so the host's own byte order never matters.
+        for (size_t i = 0; i < n; ++i) u |= uint64_t(b[m_bigEndian ? n - 1 - i : i]) << (8 * i);
         switch (t) {
         case PlyType::I8: return double(int8_t(u));
         case PlyType::U8: return double(uint8_t(u));
@@ -89,6 +90,7 @@ private:
     const std::string& m_label;
     const std::string& m_bytes;
     size_t m_pos;
+    bool m_bigEndian;
 };
 
 // Reads whitespace-separated ASCII values, tracking line and column.
@@ -146,7 +148,7 @@ PlyMesh parsePly(const std::string& label, const std::string& bytes) {
 
     std::string l;
     if (!nextLine(l) || l != "ply") throw InputError(FileLoc{label, 1}, "not a PLY file (first line is not \"ply\")");
-    bool binary = false, haveFormat = false, haveEnd = false;
+    bool binary = false, bigEndian = false, haveFormat = false, haveEnd = false;
     std::vector<Element> elements;
     while (nextLine(l)) {
         const auto w = splitWords(l);
@@ -155,7 +157,7 @@ PlyMesh parsePly(const std::string& label, const std::string& bytes) {
             if (w.size() < 2) throw fail("bad format line");
             if (w[1] == "ascii") binary = false;
             else if (w[1] == "binary_little_endian") binary = true;
-            else if (w[1] == "binary_big_endian") throw fail("binary_big_endian PLY is not supported (use ascii or binary_little_endian)");
+            else if (w[1] == "binary_big_endian") binary = bigEndian = true;   // common in scanned data
             else throw fail("unknown PLY format \"" + w[1] + "\"");
             haveFormat = true;
         } else if (w[0] == "element") {
@@ -193,7 +195,7 @@ PlyMesh parsePly(const std::string& label, const std::string& bytes) {
     std::vector<FileLoc> faceLocs;   // where each face was read, for the index check
     bool sawVertex = false;
     AsciiCursor ascii(label, bytes, pos, line + 1);
-    BinaryCursor bin(label, bytes, pos);
+    BinaryCursor bin(label, bytes, pos, bigEndian);
     for (const Element& el : elements) {
         const bool isVertex = el.name == "vertex", isFace = el.name == "face";
         int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, ilist = -1;
