@@ -65,8 +65,11 @@ def test_render_object_iterates_progressive_images_with_its_state():
         seen.append((r.iterations, r.estimates, image.shape))
         assert r.elapsed >= 0
     assert [s[0] for s in seen] == [2, 4, 6]
-    assert [s[1] for s in seen] == [2 * 64, 4 * 64, 6 * 64] or [s[1] for s in seen] == [2, 4, 6]
+    assert [s[1] for s in seen] == [2, 4, 6]   # one estimate per pass
     assert r.finished
+    # Burnt-in iterations are not estimates.
+    burnt = raybundle.Render("furnace", iterations=4, every=2, resolution=(8, 8), burn_in=2)
+    assert [burnt.estimates for _ in burnt] == [0, 2]
     # The last image is the whole render's.
     assert np.array_equal(image, raybundle.render("furnace", method="path", iterations=6, resolution=(8, 8), seed=2))
 

@@ -2,6 +2,7 @@
 
 #include "rb/bsdf/microfacet.h"
 #include "rb/core/error.h"
+#include "rb/core/text.h"
 #include "rb/geometry/affine.h"
 #include "rb/scene/formats/json_reader.h"
 #include "rb/scene/formats/text_file.h"
@@ -16,7 +17,6 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -357,15 +357,10 @@ private:
         m_desc->meshes.push_back(std::move(mesh));
     }
 
-    static std::string number(double v) {
-        std::ostringstream s;
-        s << v;
-        return s.str();
-    }
     // A factor in [lo, hi]; `pointer` names it in messages.
     double factor(double v, const std::string& pointer, double lo, double hi) const {
         if (!std::isfinite(v) || v < lo || v > hi)
-            fail(pointer, "must be a number in [" + number(lo) + ", " + number(hi) + "]");
+            fail(pointer, "must be a number in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
         return v;
     }
     double extensionNumber(const tinygltf::Material& m, const std::string& mp, const std::string& ext,

@@ -1,7 +1,8 @@
 #include "rb/scene/formats/json_reader.h"
 
+#include "rb/core/text.h"
+
 #include <cmath>
-#include <sstream>
 
 namespace rb {
 
@@ -61,12 +62,6 @@ std::string describeJson(const nlohmann::json& v) {
     return s;
 }
 
-static std::string fmt(double x) {
-    std::ostringstream os;
-    os << x;
-    return os.str();
-}
-
 double checkedNumber(const JsonDoc& doc, const std::string& pointer, const nlohmann::json& v, NumRange r) {
     if (!v.is_number()) {
         // JSON has no NaN/Infinity literals; people write them as strings.
@@ -81,10 +76,10 @@ double checkedNumber(const JsonDoc& doc, const std::string& pointer, const nlohm
         doc.fail(pointer, s + " is beyond the float range (about 3.4e38)");
     if (r.loOpen ? !(x > r.lo) : !(x >= r.lo)) {
         if (r.lo == 0) doc.fail(pointer, s + (r.loOpen ? " must be positive" : " is negative"));
-        doc.fail(pointer, s + " is below " + (r.loOpen ? "or equal to " : "") + fmt(r.lo));
+        doc.fail(pointer, s + " is below " + (r.loOpen ? "or equal to " : "") + formatNumber(r.lo));
     }
     if (r.hiOpen ? !(x < r.hi) : !(x <= r.hi))
-        doc.fail(pointer, s + " is above " + (r.hiOpen ? "or equal to " : "") + fmt(r.hi));
+        doc.fail(pointer, s + " is above " + (r.hiOpen ? "or equal to " : "") + formatNumber(r.hi));
     return x;
 }
 

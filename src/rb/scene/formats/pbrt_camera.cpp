@@ -1,3 +1,4 @@
+#include "rb/core/text.h"
 #include "rb/scene/formats/pbrt_camera.h"
 
 #include "rb/scene/shapes.h"
@@ -27,8 +28,8 @@ CameraSetup readCamera(const std::string& type, ParamList& p, const Affine& came
     // The exposure time scales pbrt-v4's image (PixelSensor::Create: imaging ratio = exposure · ISO / 100).
     const float open = p.oneFloat("shutteropen", 0), close = p.oneFloat("shutterclose", 1);
     if (std::fabs(close - open) != 1.0f)
-        p.warnings().add(p.loc(), p.context() + ": an exposure time other than 1 (shutter " + num(double(open)) + " to " +
-                                      num(double(close)) + ") scales pbrt-v4's image; ignored");
+        p.warnings().add(p.loc(), p.context() + ": an exposure time other than 1 (shutter " + formatNumber(double(open)) + " to " +
+                                      formatNumber(double(close)) + ") scales pbrt-v4's image; ignored");
     p.finish();
     const std::optional<Affine> worldFromCamera = cameraFromWorld.inverse();
     if (!worldFromCamera) p.failHere("the current transform is singular");

@@ -91,19 +91,19 @@ float alpha(ParamList& p, bool warnSmooth) {
     float a = au;
     if (au != av) {
         a = 0.5f * (au + av);
-        p.warnings().add(p.loc(), p.context() + ": anisotropic roughness (alpha " + num(double(au)) + ", " +
-                                      num(double(av)) + ") approximated by the isotropic mean " + num(double(a)));
+        p.warnings().add(p.loc(), p.context() + ": anisotropic roughness (alpha " + formatNumber(double(au)) + ", " +
+                                      formatNumber(double(av)) + ") approximated by the isotropic mean " + formatNumber(double(a)));
     }
     // pbrt-v4 treats alpha < 1e-3 as perfectly smooth (EffectivelySmooth()); our
     // GGX clamps alpha to 1e-3 (kMinAlpha), nearly the same image.
     if (a < 1e-3f) {
         if (warnSmooth)
-            p.warnings().add(p.loc(), p.context() + ": pbrt-v4 renders it perfectly smooth (alpha " + num(double(a)) +
+            p.warnings().add(p.loc(), p.context() + ": pbrt-v4 renders it perfectly smooth (alpha " + formatNumber(double(a)) +
                                           " < 1e-3); raybundle's GGX uses alpha 1e-3");
         a = 1e-3f;
     }
     if (a > 1) {
-        p.warnings().add(p.loc(), p.context() + ": GGX alpha " + num(double(a)) + " clamped to 1");
+        p.warnings().add(p.loc(), p.context() + ": GGX alpha " + formatNumber(double(a)) + " clamped to 1");
         a = 1;
     }
     return a;
@@ -198,8 +198,8 @@ void coatedDiffuse(ParamList& p, MaterialDesc& d) {
     d.exponent = std::min(2 / (a * a) - 2, 10000.0f);
     for (const char* n : {"thickness", "albedo", "g", "maxdepth", "nsamples"})
         p.ignore(n, "the coating is approximated by a Phong lobe");
-    p.warnings().add(p.loc(), p.context() + ": approximated by Phong (ks " + num(double(ks)) + ", kd = reflectance·" +
-                                  num(double(1 - ks)) + ", exponent " + num(double(d.exponent)) + ")");
+    p.warnings().add(p.loc(), p.context() + ": approximated by Phong (ks " + formatNumber(double(ks)) + ", kd = reflectance·" +
+                                  formatNumber(double(1 - ks)) + ", exponent " + formatNumber(double(d.exponent)) + ")");
 }
 
 // "rgb L" (default: the illuminant, which is white 1 after pbrt-v4's

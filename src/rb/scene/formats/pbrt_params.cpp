@@ -11,12 +11,6 @@
 
 namespace rb::pbrt {
 
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
-}
-
 void checkFloat(const PbrtToken& t, const std::string& context) {
     if (!(std::fabs(t.number) <= double(std::numeric_limits<float>::max())))
         throw InputError(t.loc, context + ": " + t.text + " is out of range for a 32-bit float");

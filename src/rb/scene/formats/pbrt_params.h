@@ -6,6 +6,7 @@
 // (pbrt_scene.cpp, pbrt_materials.cpp, pbrt_shapes.cpp).
 
 #include "rb/core/error.h"
+#include "rb/core/text.h"
 #include "rb/scene/formats/pbrt_tokenizer.h"
 
 #include <optional>
@@ -14,9 +15,6 @@
 #include <vector>
 
 namespace rb::pbrt {
-
-/// A number for messages: "0.04", "1e-05", "18".
-std::string num(double v);
 
 /// Numbers must be finite as 32-bit floats, as pbrt-v4's are (Float = float).
 void checkFloat(const PbrtToken& t, const std::string& context);
