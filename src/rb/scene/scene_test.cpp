@@ -2,6 +2,7 @@
 #include "rb/core/math.h"
 #include "rb/scene/builtin/builtin_scenes.h"
 #include "rb/scene/loader.h"
+#include "rb/scene/scene_hash.h"
 #include "rb/scene/scene_info.h"
 #include "rb/sampling/rng.h"
 #include "rb/sampling/warp.h"
@@ -178,4 +179,20 @@ TEST(Furnace, SubdividedSphereStaysClosedForRays) {
         EXPECT_LT(dot(r.d, s->patch(hit->patch).ng), 0.0f) << "rays meet the fronts";
     }
     EXPECT_EQ(misses, 0);
+}
+
+TEST(SceneHash, SameSceneSameHashAndAnyChangeMovesIt) {
+    auto a = loadScene("cornell");
+    auto b = loadScene("cornell");
+    EXPECT_EQ(sceneHash(*a), sceneHash(*b));
+    EXPECT_EQ(sceneHashHex(*a).size(), 16u);
+    LoadOptions finer;
+    finer.targetPatches = 2000;
+    EXPECT_NE(sceneHash(*a), sceneHash(*loadScene("cornell", finer)));
+    EXPECT_NE(sceneHash(*loadScene("furnace:albedo=0.5")), sceneHash(*loadScene("furnace:albedo=0.25")));
+    CameraDesc moved = a->camera().desc();
+    moved.width += 1;
+    uint64_t before = sceneHash(*a);
+    a->setCamera(Camera(moved));
+    EXPECT_NE(before, sceneHash(*a));
 }
