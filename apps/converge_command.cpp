@@ -107,7 +107,9 @@ int ConvergeCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
     const Method& method = findMethod(settings.method);
-    auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
+    LoadOptions loadOptions = sceneFlags.loadOptionsFor(method);
+    limitMemory(loadOptions, method, run);
+    auto scene = sceneFlags.load(loadOptions);
     for (const std::string& s : schemeNames)
         if (s == "semi") {  // before the reference run
             try {

@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
 
 int main(int argc, char** argv) {
     CLI::App app{"raybundle: physically based global illumination by stochastic iteration"};
@@ -49,6 +50,12 @@ int main(int argc, char** argv) {
         if (app.got_subcommand(convert.app)) return convert.run();
     } catch (const rb::InputError& e) {
         std::fprintf(stderr, "raybundle: %s\n", e.what());
+        return rb::kInputErrorExitCode;
+    } catch (const std::bad_alloc&) {
+        // What the estimates before allocation (core/memory.h) did not foresee,
+        // such as a scene file too large to read: a resource limit, not a bug.
+        std::fprintf(stderr, "raybundle: error: out of memory; lower the resolution, --eye-samples, "
+                             "--map-resolution or --patches, or read a smaller scene\n");
         return rb::kInputErrorExitCode;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "raybundle: internal error: %s\n", e.what());

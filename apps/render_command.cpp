@@ -63,13 +63,18 @@ int RenderCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
-    auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
+    LoadOptions loadOptions = sceneFlags.loadOptionsFor(method);
+    limitMemory(loadOptions, method, run);
+    auto scene = sceneFlags.load(loadOptions);
     auto integrator = createIntegrator(*scene, settings, run.parameters);
     if (!settings.quiet) {
         std::fprintf(stderr, "raybundle: %s: %zu patches, %dx%d\n", sceneFlags.scene.c_str(), scene->patches().size(),
                      scene->camera().width(), scene->camera().height());
         std::fprintf(stderr, "raybundle: %s\nraybundle: %s\n", settings.describe().c_str(),
                      integrator->describe().c_str());
+        if (method.estimateMemory)
+            std::fprintf(stderr, "raybundle: memory estimate %s\n",
+                         method.estimateMemory(sceneSize(*scene), run.parameters).describe().c_str());
     }
     // The EXR and the PNG appear together or not at all.
     auto writeOutputs = [&](const Film& image) {

@@ -99,7 +99,9 @@ public:
         const Method& m = findMethod(m_run.settings.method);
         if (m_run.settings.threads > 0)
             m_threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(m_run.settings.threads));
-        m_scene = loadScene(scene, loadOptions(m, resolution, patches));
+        LoadOptions o = loadOptions(m, resolution, patches);
+        limitMemory(o, m, m_run);
+        m_scene = loadScene(scene, o);
         m_warnings = m_scene->warnings();
         m_integrator = createIntegrator(*m_scene, m_run.settings, m_run.parameters);
     }

@@ -1,9 +1,11 @@
 #include "rb/core/atomic_file.h"
 #include "rb/core/error.h"
 #include "rb/core/frame.h"
+#include "rb/core/memory.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -85,3 +87,21 @@ TEST(WriteAtomically, MissingFolderIsAnInputError) {
 }
 
 }  // namespace rb
+
+TEST(Memory, EstimateNamesItsPartsLargestFirstAndShortfallOnlyWhenOver) {
+    EXPECT_EQ(rb::formatBytes(512), "512 B");
+    EXPECT_EQ(rb::formatBytes(3.5 * 1024 * 1024), "3.5 MiB");
+    EXPECT_EQ(rb::formatBytes(2.0 * 1024 * 1024 * 1024), "2.0 GiB");
+    rb::MemoryEstimate m;
+    m.add("small", 1024);
+    m.add("large", 4 * 1024 * 1024);
+    EXPECT_DOUBLE_EQ(m.total(), 1024 + 4 * 1024 * 1024);
+    EXPECT_EQ(m.describe(), "4.0 MiB: large 4.0 MiB, small 1.0 KiB");
+    EXPECT_EQ(rb::memoryShortfall(m, 8 * 1024 * 1024, "allowed", "it"), "");
+    EXPECT_EQ(rb::memoryShortfall(m, 1024 * 1024, "allowed", "it"),
+              "it needs about 4.0 MiB: large 4.0 MiB, small 1.0 KiB; more than the 1.0 MiB allowed");
+    EXPECT_DOUBLE_EQ(rb::memoryLimitBytes(2), 2.0 * 1024 * 1024 * 1024);
+    // This process has some memory left, and /proc says how much.
+    EXPECT_GT(rb::availableMemoryBytes(), 1024.0 * 1024);
+    EXPECT_TRUE(std::isfinite(rb::memoryLimitBytes(0)));
+}

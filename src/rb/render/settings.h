@@ -23,6 +23,9 @@ struct RenderSettings {
     /// Write the image every this many iterations / seconds (0 = only at the end).
     int64_t writeEveryIterations = 0;
     double writeEverySeconds = 0;
+    /// Refuse a render whose estimated memory exceeds this many GiB; 0: the
+    /// memory this process can still take (core/memory.h).
+    double maxMemoryGiB = 0;
 
     std::string describe() const;
 };
@@ -40,6 +43,8 @@ inline const OptionTable<RenderSettings>& runParameters() {
         numberOption<O>("seed", &O::seed, 0, 0x1p62, "random seed; the same seed and thread count give the same image"),
         numberOption<O>("threads", &O::threads, 0, 4096, "worker threads (0 = all cores)"),
         numberOption<O>("burn-in", &O::burnIn, 0, 0x1p62, "discard the first K iterations (stochastic iteration)"),
+        numberOption<O>("max-memory", &O::maxMemoryGiB, 0, 1e9,
+                        "refuse a render estimated to need more than this many GiB (0 = the memory available)"),
     };
     return table;
 }

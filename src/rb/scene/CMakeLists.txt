@@ -22,7 +22,7 @@ configure_file(builtin/room_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/room_data.cp
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/room_data.cpp PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 
 rb_module(NAME scene
-  SOURCES scene.cpp emitters.cpp tessellate.cpp contact_split.cpp shapes.cpp builder.cpp default_view.cpp loader.cpp scene_info.cpp scene_hash.cpp
+  SOURCES scene.cpp emitters.cpp tessellate.cpp contact_split.cpp shapes.cpp builder.cpp default_view.cpp loader.cpp scene_info.cpp scene_hash.cpp scene_size.cpp
           formats/scene_formats.cpp formats/text_file.cpp formats/json_positions.cpp formats/json_reader.cpp formats/json_scene.cpp formats/json_writer.cpp
           formats/obj_import.cpp formats/ply_reader.cpp formats/ply_import.cpp formats/bpt_reader.cpp formats/gltf_import.cpp formats/pbrt_tokenizer.cpp formats/pbrt_params.cpp formats/pbrt_materials.cpp formats/pbrt_shapes.cpp formats/pbrt_camera.cpp formats/pbrt_scene.cpp
           builtin/builtin_scenes.cpp builtin/scene_kit.cpp builtin/sphere_flake.cpp builtin/terrain.cpp

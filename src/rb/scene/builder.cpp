@@ -64,6 +64,24 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
     if (count > kMaxPatches)
         throw InputError(where, "subdivision would make " + std::to_string(count) + " patches (limit " +
                                     std::to_string(kMaxPatches) + "); use a larger maximum patch edge");
+    if (options.memoryCheck) {
+        SceneSize size;
+        size.patches = count;
+        Bounds3 b;
+        std::vector<Vec3> areaNormals;
+        areaNormals.reserve(tris.size());
+        for (const InputTriangle& t : tris) {
+            areaNormals.push_back(cross(t.p[1] - t.p[0], t.p[2] - t.p[0]) * 0.5f);
+            for (const Vec3& p : t.p) b.extend(p);
+        }
+        size.maxProjectedArea = maxProjectedArea(areaNormals);
+        size.radius = double(b.boundingRadius());
+        const CameraDesc cam = desc.camera.value_or(CameraDesc{});
+        size.width = options.width > 0 ? options.width : cam.width;
+        size.height = options.height > 0 ? options.height : cam.height;
+        const std::string shortfall = options.memoryCheck(size);
+        if (!shortfall.empty()) throw InputError(where, shortfall);
+    }
     std::vector<Patch> patches = subdivide(tris, maxEdge);
     if (options.splitContacts) patches = splitAtContacts(patches);
     if (patches.empty()) throw InputError(where, "scene is empty: no patches");

@@ -8,7 +8,9 @@
 #include "rb/core/parameters.h"
 #include "rb/scene/scene.h"
 #include "rb/scene/scene_desc.h"
+#include "rb/scene/scene_size.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -35,7 +37,16 @@ struct LoadOptions {
     bool splitContacts = false;
     /// Override the camera's resolution (0: keep).
     int width = 0, height = 0;
+    /// Called with the scene's size after the tessellation is planned and
+    /// before anything is made: a non-empty answer (why it will not fit in
+    /// memory, core/memory.h) is thrown as an InputError at the scene file.
+    std::function<std::string(const SceneSize&)> memoryCheck;
 };
+
+/// What a built scene holds per patch: the Patch (96 B), Embree's buffers and
+/// BVH and the emitter tables; measured as about 230 B at 2M patches
+/// (docs/reliability.md), rounded up.
+inline constexpr double kSceneBytesPerPatch = 256;
 
 std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options = {});
 

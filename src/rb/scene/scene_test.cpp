@@ -196,3 +196,44 @@ TEST(SceneHash, SameSceneSameHashAndAnyChangeMovesIt) {
     a->setCamera(Camera(moved));
     EXPECT_NE(before, sceneHash(*a));
 }
+
+TEST(SceneSize, MaxProjectedAreaBoundsTheLargestShadowFromAbove) {
+    // One triangle of area A: A, seen face on.
+    std::vector<Vec3> one{{0, 0, 0.5f}};
+    EXPECT_GE(maxProjectedArea(one), 0.5);
+    EXPECT_LE(maxProjectedArea(one), 0.5 / 0.985 + 1e-12);
+    // A closed unit cube: Σ|a·d| = 2(|dx| + |dy| + |dz|), largest along a diagonal.
+    std::vector<Vec3> cube{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    EXPECT_GE(maxProjectedArea(cube), 2 * std::sqrt(3.0));
+    EXPECT_LE(maxProjectedArea(cube), 2 * std::sqrt(3.0) / 0.985 + 1e-9);
+    // Random normals: at least the largest of 20,000 random directions.
+    Rng rng(7, 0);
+    std::vector<Vec3> normals(50);
+    for (Vec3& a : normals) a = uniformSphere(rng.next2D()) * (0.1f + rng.next1D());
+    double brute = 0;
+    for (int k = 0; k < 20000; ++k) {
+        const Vec3 d = uniformSphere(rng.next2D());
+        double sum = 0;
+        for (const Vec3& a : normals) sum += std::fabs(double(dot(a, d)));
+        brute = std::max(brute, sum);
+    }
+    EXPECT_GE(maxProjectedArea(normals), brute);
+    EXPECT_LE(maxProjectedArea(normals), brute / 0.985 + 1e-9);
+}
+
+TEST(SceneSize, TheCheckBeforeBuildingSeesTheBuiltScenesSize) {
+    LoadOptions o;
+    o.targetPatches = 3000;
+    o.width = 40, o.height = 30;
+    SceneSize seen;
+    o.memoryCheck = [&](const SceneSize& s) { seen = s; return std::string(); };
+    auto scene = loadScene("cornell", o);
+    const SceneSize built = sceneSize(*scene);
+    EXPECT_EQ(seen.patches, built.patches);  // no contact cut by default
+    EXPECT_NEAR(seen.maxProjectedArea, built.maxProjectedArea, 1e-4 * built.maxProjectedArea);
+    EXPECT_NEAR(seen.radius, built.radius, 1e-5 * built.radius);
+    EXPECT_EQ(seen.width, 40);
+    EXPECT_EQ(seen.height, 30);
+    o.memoryCheck = [](const SceneSize&) { return std::string("too big"); };
+    EXPECT_THROW(loadScene("cornell", o), InputError);
+}

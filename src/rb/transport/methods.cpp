@@ -43,6 +43,23 @@ int lightWalkLength(const ParameterSet& p) {
     return choice.scheme == IterationScheme::DStep ? choice.walkLength : 1;
 }
 
+/// The point-sampling methods allocate per pixel only: the film and its
+/// ImageSum (path), and the light methods' emitter image and splat sums too.
+constexpr double kPathBytesPerPixel = 12 + 24 + 24;
+constexpr double kLightBytesPerPixel = 12 + 3 * 24 + 12;
+
+std::function<MemoryEstimate(const SceneSize&, const ParameterSet&)> imageMemory(double bytesPerPixel) {
+    return [bytesPerPixel](const SceneSize& s, const ParameterSet&) {
+        const double pixels = double(s.width) * double(s.height);
+        MemoryEstimate m;
+        m.add("scene (" + std::to_string(s.patches) + " patches x " + formatNumber(kSceneBytesPerPatch) + " B)",
+              double(s.patches) * kSceneBytesPerPatch);
+        m.add("image (" + std::to_string(int64_t(pixels)) + " pixels x " + formatNumber(bytesPerPixel) + " B)",
+              pixels * bytesPerPixel);
+        return m;
+    };
+}
+
 std::vector<Method> makeMethods() {
     std::vector<Method> out;
     {
@@ -53,6 +70,9 @@ std::vector<Method> makeMethods() {
         m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {
             return makeBundleIntegrator(s, r, readOptions(bundleParameters(), p), sequenceFrom(p, r));
         };
+        m.estimateMemory = [](const SceneSize& s, const ParameterSet& p) {
+            return estimateBundleMemory(s, readOptions(bundleParameters(), p));
+        };
         out.push_back(std::move(m));
     }
     {
@@ -61,6 +81,7 @@ std::vector<Method> makeMethods() {
         m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {
             return makePathTracer(s, r, readOptions(pathTracerParameters(), p));
         };
+        m.estimateMemory = imageMemory(kPathBytesPerPixel);
         out.push_back(std::move(m));
     }
     {
@@ -74,6 +95,7 @@ std::vector<Method> makeMethods() {
             o.walkLength = lightWalkLength(p);
             return makeSingleRayIntegrator(s, r, o, sequenceFrom(p, r));
         };
+        m.estimateMemory = imageMemory(kLightBytesPerPixel);
         out.push_back(std::move(m));
     }
     {
@@ -82,6 +104,7 @@ std::vector<Method> makeMethods() {
         m.create = [](const Scene& s, const RenderSettings& r, const ParameterSet& p) {
             return makeLightTracer(s, r, readOptions(lightParameters(), p));
         };
+        m.estimateMemory = imageMemory(kLightBytesPerPixel);
         out.push_back(std::move(m));
     }
     return out;
@@ -147,6 +170,25 @@ std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSet
     }
     reportUnused(method, parameters);
     return integrator;
+}
+
+std::string memoryLimitSource(const ParameterSet& parameters, const RenderSettings& settings) {
+    if (!(settings.maxMemoryGiB > 0)) return "available to this process";
+    const ParameterOrigin* origin = parameters.origin("max-memory");
+    return (origin ? origin->field("max-memory") : std::string("max-memory")) + " allows";
+}
+
+void limitMemory(LoadOptions& options, const Method& method, const RunParameters& run) {
+    if (!method.estimateMemory) return;
+    options.memoryCheck = [estimate = method.estimateMemory, parameters = run.parameters,
+                           limit = memoryLimitBytes(run.settings.maxMemoryGiB),
+                           source = memoryLimitSource(run.parameters, run.settings)](const SceneSize& size) {
+        try {
+            return memoryShortfall(estimate(size, parameters), limit, source, "the render");
+        } catch (const ParameterError& e) {
+            parameters.rethrow(e);
+        }
+    };
 }
 
 std::string describeParameters(const Method& method) {

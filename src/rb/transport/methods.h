@@ -5,6 +5,7 @@
 // every way of naming parameters (flags, the scene's render block, Python
 // keywords) goes through the same checks (docs/architecture.md).
 
+#include "rb/core/memory.h"
 #include "rb/core/parameters.h"
 #include "rb/render/integrator.h"
 #include "rb/render/settings.h"
@@ -33,6 +34,9 @@ struct Method {
     /// Builds the integrator from `parameters` (each read through its spec;
     /// InputError at the value's origin).
     std::function<std::unique_ptr<Integrator>(const Scene&, const RenderSettings&, const ParameterSet&)> create;
+    /// The memory a render will take, the scene's included, estimated before
+    /// the scene is built (core/memory.h; limitMemory).
+    std::function<MemoryEstimate(const SceneSize&, const ParameterSet&)> estimateMemory;
 };
 
 /// Every method, "bundle" (the default) first.
@@ -58,6 +62,16 @@ std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSet
 
 /// One line per parameter of `method`: "--name <default>: doc" (the CLI's
 /// `--help-method`).
+/// How a memory refusal names its limit: "--max-memory allows" (as its author
+/// spelled it) or "available to this process".
+std::string memoryLimitSource(const ParameterSet& parameters, const RenderSettings& settings);
+
+struct RunParameters;
+/// Makes loading refuse, before it builds anything, a scene that the run's
+/// method would not fit into the run's --max-memory or the memory available
+/// (LoadOptions::memoryCheck).
+void limitMemory(LoadOptions& options, const Method& method, const RunParameters& run);
+
 std::string describeParameters(const Method& method);
 
 /// The run's settings and the method's parameters for a scene: the values

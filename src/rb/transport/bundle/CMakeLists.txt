@@ -2,6 +2,7 @@
 rb_module(NAME bundle
   SOURCES
     bundle_options.cpp
+    bundle_memory.cpp
     direct_light.cpp
     visibility_map.cpp
     patch_state.cpp

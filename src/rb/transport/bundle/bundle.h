@@ -7,6 +7,7 @@
 // from small emitters is computed by shadow rays instead (direct_light.h), and
 // the bundles carry only the rest.
 
+#include "rb/core/memory.h"
 #include "rb/core/option_table.h"
 #include "rb/render/integrator.h"
 #include "rb/render/iteration_scheme.h"
@@ -169,6 +170,15 @@ inline constexpr double kBundleMaxEdgeFraction = 1.0 / 16.0;
 /// kBundleMaxEdgeFraction unless `edgeFractionGiven`, and the contact cut
 /// (contact_split.h; a patch average would mix a buried part in).
 void prepareBundleScene(LoadOptions& options, bool edgeFractionGiven = false);
+
+/// What the method keeps per patch: radiance L, incoming I and direct D for
+/// ±d, the direct light's running average, the frame, area and material.
+inline constexpr double kBundleBytesPerPatch = 176;
+
+/// The memory a render of a scene of `size` will take, the scene's own
+/// included (patch state, item buffer, image, visibility map), before anything
+/// is made (core/memory.h).
+MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& options);
 
 /// The ray-bundle integrator. `directions` supplies the global directions
 /// (uniformSphere(next2D())); nullptr = the stratified epochs of
