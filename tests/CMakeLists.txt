@@ -1,6 +1,6 @@
 # End-to-end tests of the raybundle binary: exit codes, one-line errors, no
 # partial outputs, determinism across runs.
-add_executable(cli_tests cli_test.cpp cli_memory_test.cpp)
+add_executable(cli_tests cli_test.cpp cli_memory_test.cpp cli_determinism_test.cpp)
 target_link_libraries(cli_tests PRIVATE rb_image GTest::gtest_main rb_warnings)
 target_compile_definitions(cli_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundle>"
   RB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

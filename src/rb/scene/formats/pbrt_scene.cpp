@@ -201,7 +201,8 @@ void Parser::lookAt(const PbrtToken& t) {
     const Vec3 right = normalize(r0), newUp = cross(dir, right);
     const Vec3 cols[4] = {right, newUp, dir, eye};
     double m[16] = {};   // the last row is implied
-    for (int c = 0; c < 4; ++c) m[c * 4] = cols[c].x, m[c * 4 + 1] = cols[c].y, m[c * 4 + 2] = cols[c].z;
+    for (int c = 0; c < 4; ++c)
+        m[c * 4] = double(cols[c].x), m[c * 4 + 1] = double(cols[c].y), m[c * 4 + 2] = double(cols[c].z);
     m_state.ctm = m_state.ctm * *Affine::fromColumns(m).inverse();   // orthonormal: always invertible
 }
 
