@@ -13,7 +13,10 @@ option(RB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(RB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(RB_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
-option(RB_FUZZ "Build the libFuzzer programs of the scene readers (clang only; fuzz/)" OFF)
+option(RB_FUZZ "Build the libFuzzer programs of the scene readers (clang only; fuzz/; implies RB_SANITIZE)" OFF)
+if(RB_FUZZ)
+  set(RB_SANITIZE ON CACHE BOOL "" FORCE)
+endif()
 
 # Warnings apply to our targets only, through this interface library.
 add_library(rb_warnings INTERFACE)
@@ -29,9 +32,9 @@ if(RB_WERROR)
   target_compile_options(rb_warnings INTERFACE -Werror)
 endif()
 if(RB_FUZZ)
-  # Every library is instrumented for coverage; only the fuzz_* programs get libFuzzer's main.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # Every library is instrumented for coverage; only the fuzz_* programs get
+  # libFuzzer's main, so the tests of the same build run as usual.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(RB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

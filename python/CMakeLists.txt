@@ -11,6 +11,6 @@ target_link_libraries(raybundle_python PRIVATE rb_transport rb_scene rb_image rb
 if(RB_BUILD_TESTS)
   add_test(NAME python.pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES LABELS unit
+  set_tests_properties(python.pytest PROPERTIES LABELS "unit;python"
     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:raybundle_python>;RB_CLI=$<TARGET_FILE:raybundle>;RB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

@@ -16,6 +16,7 @@ packages=(
   libtinyobjloader-dev # OBJ/MTL meshes
   libtinygltf-dev      # glTF 2.0 scenes
   libgtest-dev libgmock-dev  # tests
+  clang-15 libfuzzer-15-dev  # the sanitizer build and its fuzzers (scripts/build.sh asan)
   openimageio-tools    # tests only: idiff, the cross-check of compare's RMSE and mean error
   libbenchmark-dev     # benchmarks
   pybind11-dev python3-dev  # the Python module

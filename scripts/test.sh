@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Fresh machine to a full test run: install dependencies, build the optimized
-# configuration and run every test, then build with AddressSanitizer +
-# UndefinedBehaviorSanitizer and run the unit and statistical tests again there
-# (the slow label only runs optimized).
+# Fresh machine to a full test run: install dependencies; build the optimized
+# configuration and run the slow tests and the Python module's there; build with
+# AddressSanitizer + UndefinedBehaviorSanitizer (clang) and run every other test
+# there; then fuzz each scene reader for 30 s in that build (docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh release
-(cd build/release && ctest --output-on-failure -j "$(nproc)")
+(cd build/release && ctest --output-on-failure -j "$(nproc)" -L 'slow|python')
 scripts/build.sh asan
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd build/asan && ctest --output-on-failure -j "$(nproc)" -LE slow)
+(cd build/asan && ctest --output-on-failure -j "$(nproc)" -LE 'slow|python')
+RB_FUZZ_JOBS="$(nproc)" scripts/fuzz.sh 30

@@ -44,7 +44,19 @@ TEST_F(CliTest, CoincidentTrianglesAreRefusedForTheirDepthComplexity) {
     EXPECT_EQ(path.exitCode, 0) << path.err;
 }
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RB_ADDRESS_SANITIZER 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define RB_ADDRESS_SANITIZER 1
+#endif
+
 TEST_F(CliTest, AnAddressSpaceLimitIsTheMemoryAvailable) {
+#ifdef RB_ADDRESS_SANITIZER
+    GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space for its shadow: ulimit -v kills it";
+#endif
     // ulimit -v caps the address space; 2048² × 16 samples needs about 3 GiB.
     const std::string cmd = "ulimit -v 1500000 && " + std::string(RB_CLI_PATH) +
                             " render cornell --resolution 2048x2048 -q -o " + (dir / "a.exr").string() + " 2>" +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace rb::test {
@@ -55,7 +56,7 @@ Chi2Result chi2Test(const std::vector<double>& observed, const std::vector<doubl
         if (e <= 0) {
             if (o > 0) {
                 r.pValue = 0;
-                r.statistic = INFINITY;
+                r.statistic = std::numeric_limits<double>::infinity();
                 return r;
             }
             continue;

@@ -117,8 +117,9 @@ void BundleIteration::step(bool estimateImage) {
         std::optional<GatherLines> lineSet;
         EyeGatherPass gather;
         if (lines && m_bundleSum.count % m_options.gatherEvery == 0) {
-            lineSet.emplace(*lines, map, m_geometry, m_L, m_scene.environment(),
-                            gatherRadius(m_options.gatherRadius, m_gatherSum.count));
+            // Braces: clang 15 has no aggregate initialization from parentheses.
+            lineSet.emplace(GatherLines{*lines, map, m_geometry, m_L, m_scene.environment(),
+                                        gatherRadius(m_options.gatherRadius, m_gatherSum.count)});
             gather = {&*lineSet, &m_gatherSum.sums, m_gatherSum.count};
         }
         EyeDirectPass direct;

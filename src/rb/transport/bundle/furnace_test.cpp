@@ -57,7 +57,7 @@ void checkFurnace(const FurnaceCase& c) {
     // batches of 40 (ρ^40 ≤ 1.4e-4) are independent for practical purposes.
     const int K = 40, batches = 10, length = 40, M = batches * length;
     test::BatchMeans bm = test::runBatches(it, K, batches, length);
-    const double rho = c.albedo, Le = c.emission;
+    const double rho = double(c.albedo), Le = double(c.emission);
     // Energy defect of normal iteration [SK98 §2]: iteration n (1-based)
     // carries bounces 0..n, so averaging n = K+1..K+M misses on average
     // Le/(1-ρ) · ρ^{K+2}(1-ρ^M)/((1-ρ)M) — below 1e-6 here, kept for honesty.

@@ -51,7 +51,8 @@ public:
         uint32_t* ids = m_ids.data();
         const Rgb env = job.environment;
         const bool twoWay = job.twoWay;
-        for (const auto& [depth, i] : m_order) {
+        for (const auto& entry : m_order) {
+            const uint32_t i = entry.second;  // not a structured binding: clang 15 cannot capture one
             rasterizeTriangle(m_tris[i], n, 0, n, [&](int x, int y, float) {
                 uint32_t& slot = ids[size_t(y) * size_t(n) + size_t(x)];
                 uint32_t j = slot;  // read ...

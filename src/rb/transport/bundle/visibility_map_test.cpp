@@ -111,7 +111,7 @@ TEST(VisibilityMap, PixelCountIsUnbiasedForPatchesFarBelowThePixelSize) {
         Vec3 p[3] = {Vec3(0.1f, 0.05f, 0), Vec3(0.1f + scale, 0.05f, 0), Vec3(0.1f + 0.3f * scale, 0.05f + 0.8f * scale, 0)};
         double area = 0.5 * double(length(cross(p[1] - p[0], p[2] - p[0])));
         double projected = area * 0.6;
-        const double pixel = sqr(float(2.0 * 1.0001 / 32));
+        const double pixel = double(sqr(float(2.0 * 1.0001 / 32)));
         // Bernoulli-like counts: the number of rasters must make the expected
         // number of hits large (≥ ~400) even for the smallest patch.
         int rasters = int(std::clamp(400.0 / (projected / pixel), 2000.0, 2000000.0));

@@ -28,8 +28,8 @@ bool bitIdentical(const Film& a, const Film& b) {
 
 TEST(LightChain, CarriedPowerStaysBelowEmittedOverOneMinusMaxAlbedo) {
     auto scene = smallCornell(16);
-    double emitted = scene->emittedPower().luminance();
-    double aMax = scene->maxAlbedo();
+    double emitted = double(scene->emittedPower().luminance());
+    double aMax = double(scene->maxAlbedo());
     ASSERT_GT(emitted, 0);
     ASSERT_LT(aMax, 1);
     double bound = emitted / (1 - aMax);

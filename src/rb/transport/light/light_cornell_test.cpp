@@ -111,7 +111,7 @@ struct Criteria {
 // Diffuse Cornell box: the brief's criteria. Glossy/metal/glass: the gold block and
 // the glass are noisier for both estimators at the same cost, so the stated
 // tolerances are looser there (5% per wall, 7.5% L1; measured figures in the report).
-constexpr Criteria kDiffuse{0.02, 0.05};
+constexpr Criteria kDiffuse{kWallTolerance, kL1Tolerance};
 constexpr Criteria kMaterials{0.05, 0.075};
 
 /// Channel-average relative L1 of (a - b) against `ref`.
