@@ -3,11 +3,17 @@
 #include "rb/core/math.h"
 #include "rb/geometry/patch.h"
 #include "rb/sampling/rng.h"
+#include "rb/image/image_io.h"
+#include "rb/scene/loader.h"
+#include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/visibility_engine.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <tuple>
 #include <vector>
 
 namespace rb {
@@ -117,6 +123,48 @@ TEST(Engines, PainterMisordersTiltedPatchesThatOverlapInDepth) {
     double se = std::sqrt(std::max(0.0, sum2 / rasters - mean * mean) / (rasters - 1));
     // k = 4.5 standard errors of the mean over independent rasters.
     EXPECT_NEAR(mean, 1.0, 4.5 * se + 1e-6);
+}
+
+
+// On whole scenes the painter's centroid order is wrong only where patches
+// overlap in depth along d (contacts, intersections), so with the same seed,
+// directions and raster shifts as the exact engine its image differs by that
+// visibility error alone; the chains' own noise cancels. The bound is a
+// fraction of the noise between two seeds of the exact engine, so it scales
+// with the run; a painter that ordered back to front, or dropped fragments,
+// differs by more than the noise itself.
+struct EngineComparison {
+    double painterVsExact, seedToSeed;
+};
+
+EngineComparison compareEngines(const std::string& sceneName, int width, int height, int iterations) {
+    LoadOptions lo;
+    lo.width = width, lo.height = height;
+    prepareBundleScene(lo);
+    auto scene = loadScene(sceneName, lo);
+    const auto render = [&](BundleOptions::Engine engine, uint64_t seed) {
+        RenderSettings settings;
+        settings.seed = seed;
+        BundleOptions options;
+        options.engine = engine;
+        options.gather = BundleOptions::Gather::Patch;  // the painter has no line index
+        auto it = makeBundleIntegrator(*scene, settings, options);
+        for (int i = 0; i < iterations; ++i) it->iterate(i);
+        return it->image();
+    };
+    const Film exact = render(BundleOptions::Engine::Exact, 3), painter = render(BundleOptions::Engine::Painter, 3),
+               other = render(BundleOptions::Engine::Exact, 4);
+    EngineComparison c{compareImages(painter, exact).relativeL1, compareImages(other, exact).relativeL1};
+    std::printf("%s: %zu patches, %d iterations: painter vs exact (same seed) %.4f, exact seed 3 vs 4 %.4f\n",
+                sceneName.c_str(), scene->patches().size(), iterations, c.painterVsExact, c.seedToSeed);
+    return c;
+}
+
+TEST(EnginesOnScenes, PainterAgreesWithExactOnTheCornellBoxAndTheRoom) {
+    for (const auto& [name, w, h] : {std::tuple<std::string, int, int>{"cornell", 48, 48}, {"room", 48, 36}}) {
+        const EngineComparison c = compareEngines(name, w, h, 60);
+        EXPECT_LT(c.painterVsExact, 0.1 * c.seedToSeed) << name;
+    }
 }
 
 }  // namespace
