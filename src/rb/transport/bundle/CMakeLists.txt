@@ -30,7 +30,7 @@ rb_module(NAME bundle
 
 # Cross-method comparison with the path tracer: minutes, so its own binary and label.
 if(RB_BUILD_TESTS)
-  add_executable(rb_bundle_slow_tests cornell_test.cpp scheme_cornell_test.cpp indirect_test.cpp)
+  add_executable(rb_bundle_slow_tests cornell_test.cpp scheme_cornell_test.cpp indirect_test.cpp environment_test.cpp)
   target_link_libraries(rb_bundle_slow_tests PRIVATE rb_bundle rb_path_tracer rb_warnings GTest::gtest_main)
   gtest_discover_tests(rb_bundle_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 
 #include "rb/scene/builder.h"
 #include "rb/scene/formats/json_scene.h"
+#include "rb/testing/sky_scenes.h"
 #include "rb/transport/light/light_test_util.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 
@@ -24,34 +25,6 @@ constexpr double kSigmas = 5.0;  // t with 7 d.o.f.: two-sided p ≈ 1.6e-3 per 
 std::unique_ptr<Scene> sceneFrom(const std::string& text) {
     return buildScene(parseJsonScene("sky.json", text), LoadOptions{});
 }
-
-// The quad [-1,1]² (z = 0, front +z); a 60° camera 1.5 m above it sees only
-// the plane (half-width 0.87 m at the plane).
-const char* kPlane = R"({
-  "camera": { "position": [0, 0, 1.5], "look_at": [0, 0, 0], "up": [0, 1, 0], "vfov": 60, "resolution": [16, 16] },
-  "materials": [ { "name": "ground", "type": "lambert", "reflectance": 0.5 } ],
-  "objects": [ { "name": "ground", "type": "quad", "material": "ground" } ],
-  "environment": 1
-})";
-
-// An open box (no top), 2 m wide, under the sky; the camera looks in from above.
-const char* kOpenBox = R"({
-  "camera": { "position": [0, 0, 3.2], "look_at": [0, 0, 0], "up": [0, 1, 0], "vfov": 40, "resolution": [16, 16] },
-  "materials": [ { "name": "white", "type": "lambert", "reflectance": 0.7 },
-                 { "name": "red", "type": "lambert", "reflectance": [0.7, 0.2, 0.1] } ],
-  "objects": [
-    { "name": "floor", "type": "quad", "material": "white" },
-    { "name": "left", "type": "quad", "material": "red",
-      "transform": { "rotate": { "axis": [0, 1, 0], "angle": 90 }, "translate": [-1, 0, 1] } },
-    { "name": "right", "type": "quad", "material": "white",
-      "transform": { "rotate": { "axis": [0, 1, 0], "angle": -90 }, "translate": [1, 0, 1] } },
-    { "name": "back", "type": "quad", "material": "white",
-      "transform": { "rotate": { "axis": [1, 0, 0], "angle": -90 }, "translate": [0, 1, 1] } },
-    { "name": "front", "type": "quad", "material": "white",
-      "transform": { "rotate": { "axis": [1, 0, 0], "angle": 90 }, "translate": [0, -1, 1] } }
-  ],
-  "environment": [0.9, 0.95, 1.0]
-})";
 
 double imageMean(const Film& f) { return test::regionMean(f, [](int, int) { return true; }); }
 
@@ -77,7 +50,7 @@ test::MeanAndError pathMean(const Scene& scene, int spp) {
 }
 
 TEST(LightEnvironment, PlaneUnderTheSkyReflectsRhoTimesLe) {
-    auto scene = sceneFrom(kPlane);
+    auto scene = sceneFrom(test::kPlaneUnderTheSky);
     const double expected = 0.5;  // ρ Le: the plane sees nothing but the sky
     for (auto method : {test::LightMethod::SingleRay, test::LightMethod::LightTrace}) {
         test::MeanAndError m = lightMean(method, *scene, 20);
@@ -91,7 +64,7 @@ TEST(LightEnvironment, PlaneUnderTheSkyReflectsRhoTimesLe) {
 }
 
 TEST(LightEnvironment, OpenBoxUnderTheSkyAgreesWithPathTracer) {
-    auto scene = sceneFrom(kOpenBox);
+    auto scene = sceneFrom(test::kOpenBoxUnderTheSky);
     test::MeanAndError p = pathMean(*scene, 256);
     for (auto method : {test::LightMethod::SingleRay, test::LightMethod::LightTrace}) {
         test::MeanAndError l = lightMean(method, *scene, 20);
