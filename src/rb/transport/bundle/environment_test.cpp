@@ -10,7 +10,7 @@
 #include "rb/testing/sky_scenes.h"
 #include "rb/testing/statistics.h"
 #include "rb/transport/bundle/bundle.h"
-#include "rb/transport/path_tracer/path_tracer.h"
+#include "rb/transport/path_tracer/path_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -30,12 +30,6 @@ std::unique_ptr<Scene> sceneFrom(const char* text, int patches) {
     return buildScene(parseJsonScene("sky.json", text), options);
 }
 
-double imageMean(const Film& f) {
-    double sum = 0;
-    for (size_t p = 0; p < f.size(); ++p) sum += double(f[p].r + f[p].g + f[p].b) / 3;
-    return sum / double(f.size());
-}
-
 test::MeanAndError bundleMean(const Scene& scene, int iterations, BundleOptions::Direct direct) {
     std::vector<double> v;
     for (int s = 0; s < kSeeds; ++s) {
@@ -45,20 +39,14 @@ test::MeanAndError bundleMean(const Scene& scene, int iterations, BundleOptions:
         options.direct = direct;
         auto it = makeBundleIntegrator(scene, settings, options);
         for (int i = 0; i < iterations; ++i) it->iterate(i);
-        v.push_back(imageMean(it->image()));
+        v.push_back(test::channelMeans(it->image())[3]);
     }
     return test::meanAndError(v);
 }
 
 test::MeanAndError pathMean(const Scene& scene, int spp) {
     std::vector<double> v;
-    for (int s = 0; s < kSeeds; ++s) {
-        RenderSettings settings;
-        settings.seed = 80 + uint64_t(s);
-        auto pt = makePathTracer(scene, settings);
-        for (int i = 0; i < spp; ++i) pt->iterate(i);
-        v.push_back(imageMean(pt->image()));
-    }
+    for (int s = 0; s < kSeeds; ++s) v.push_back(test::channelMeans(test::renderPath(scene, 80 + uint64_t(s), spp))[3]);
     return test::meanAndError(v);
 }
 
