@@ -136,10 +136,7 @@ public:
     bool finished() const { return m_done > 0 && budgetReached(m_run.settings, m_done, m_elapsed); }
     py::array_t<float> image() const { return toArray(m_integrator->image()); }
     int64_t iterations() const { return m_done; }
-    int64_t estimates() const {
-        const auto sums = m_integrator->imageSums();
-        return sums.empty() ? 0 : sums.front()->count;
-    }
+    int64_t estimates() const { return m_integrator->estimateCount(); }
     double elapsed() const { return m_elapsed; }
     const std::vector<std::string>& warnings() const { return m_warnings; }
     std::string describe() const { return m_integrator->describe(); }

@@ -37,6 +37,18 @@ def test_keywords_are_the_cli_parameters():
     assert np.array_equal(a, b)
 
 
+def test_a_rank_is_the_cli_piece_of_a_run_of_several():
+    # rank=R is --rank R: chain R of a run of several (docs/cluster.md); rank 0 is the plain run.
+    args = dict(method="path", iterations=2, seed=5, resolution=(12, 8))
+    plain = raybundle.render("furnace", **args)
+    r0, r1 = (raybundle.render("furnace", **args, rank=r) for r in (0, 1))
+    assert np.array_equal(plain, r0) and not np.array_equal(r0, r1)
+    with tempfile.TemporaryDirectory() as d:
+        ref = cli_render(["furnace", "--method", "path", "--spp", "2", "--seed", "5", "--resolution", "12x8",
+                          "--rank", "1"], os.path.join(d, "r1.exr"))
+    assert np.array_equal(r1, ref)
+
+
 def test_the_array_owns_its_pixels_without_a_copy():
     image = raybundle.render("furnace", method="path", iterations=1, resolution=(8, 4))
     assert image.flags["C_CONTIGUOUS"] and not image.flags["OWNDATA"]  # a view of the film's memory

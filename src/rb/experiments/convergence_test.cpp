@@ -30,6 +30,7 @@ public:
         return f;
     }
     std::vector<const ImageSum*> imageSums() const override { return {}; }  // an image by formula
+    int64_t estimateCount() const override { return m_done; }
     std::string describe() const override { return "fake scale=" + std::to_string(m_scale); }
 
 private:

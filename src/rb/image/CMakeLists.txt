@@ -7,6 +7,6 @@ rb_module(NAME image
   SOURCES film.cpp image_sum.cpp image_io.cpp image_compare.cpp exr_io.cpp png_io.cpp stb_io.cpp
   DEPS rb_core
   PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TBB::tbb ${STB_LIBRARY}
-  TESTS image_io_test.cpp image_compare_test.cpp
+  TESTS image_io_test.cpp image_compare_test.cpp image_merge_test.cpp
   TEST_DEPS OpenEXR::OpenEXR PNG::PNG)
 target_include_directories(rb_image SYSTEM PRIVATE ${STB_INCLUDE_DIR})

@@ -29,4 +29,27 @@ Film weightedImage(int width, int height, const std::vector<WeightedSum>& parts,
     return film;
 }
 
+void ImageMerge::add(const Film& image, int64_t estimates) {
+    RB_CHECK(estimates >= 0);
+    if (m_parts++ == 0) {
+        m_first = image;
+        m_sum = ImageSum(image.size());
+    }
+    RB_CHECK(image.width() == m_first.width() && image.height() == m_first.height());
+    const double n = double(estimates);
+    for (size_t p = 0; p < image.size(); ++p)
+        for (int k = 0; k < 3; ++k) m_sum.sums[3 * p + size_t(k)] += n * double(image[p][k]);
+    m_sum.count += estimates;
+}
+
+Film ImageMerge::result() const {
+    RB_CHECK(m_parts > 0);
+    if (m_sum.count == 0) return m_first;
+    Film film(m_first.width(), m_first.height());
+    const double n = double(m_sum.count);
+    for (size_t p = 0; p < film.size(); ++p)
+        film[p] = Rgb(float(m_sum.sums[3 * p] / n), float(m_sum.sums[3 * p + 1] / n), float(m_sum.sums[3 * p + 2] / n));
+    return film;
+}
+
 }  // namespace rb

@@ -32,4 +32,26 @@ struct WeightedSum {
 /// `base` when given (the light methods' deterministic emitter image).
 Film weightedImage(int width, int height, const std::vector<WeightedSum>& parts, const Film* base = nullptr);
 
+/// The images of independent runs of one render (MPI ranks, the files of
+/// `raybundle merge`) as one: Σ n_r·image_r / Σ n_r, n_r each run's estimate
+/// count (Integrator::estimateCount), summed in double from the float images
+/// in the order added, divided in double and rounded to float once. MPI ranks
+/// (render/ranks.h) combine in rank order and merge in file order through
+/// this one class, so a run of N ranks and the merge of its ranks run one by
+/// one agree bit for bit. With no estimate in any run (all ended in burn-in)
+/// the first image stands.
+class ImageMerge {
+public:
+    /// An image of the first's size, with its estimate count (>= 0).
+    void add(const Film& image, int64_t estimates);
+    bool empty() const { return m_parts == 0; }
+    int64_t estimates() const { return m_sum.count; }
+    Film result() const;
+
+private:
+    ImageSum m_sum;
+    Film m_first;
+    size_t m_parts = 0;
+};
+
 }  // namespace rb

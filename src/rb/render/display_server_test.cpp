@@ -385,6 +385,7 @@ public:
         return f;
     }
     std::vector<const ImageSum*> imageSums() const override { return {}; }
+    int64_t estimateCount() const override { return m_count; }
     std::string describe() const override { return "counting"; }
     int64_t m_count = 0;
 };

@@ -24,6 +24,9 @@ public:
     /// The accumulators image() weights: summing them over runs of the same
     /// settings and seeds apart merges those runs (image/image_sum.h).
     virtual std::vector<const ImageSum*> imageSums() const = 0;
+    /// How many estimates image() averages: its weight where independent
+    /// runs combine (ImageMerge in image/image_sum.h: MPI ranks, `raybundle merge`).
+    virtual int64_t estimateCount() const = 0;
     /// What one iteration is called in progress output, e.g. "spp" or "iterations".
     virtual std::string unitName() const { return "iterations"; }
     /// One line with the method and all of its settings, logged at startup.

@@ -6,8 +6,9 @@ namespace rb {
 
 std::string RenderSettings::describe() const {
     std::ostringstream os;
-    os << "method=" << method << " iterations=" << iterations << " time=" << timeSeconds << "s seed=" << seed
-       << " threads=" << (threads > 0 ? std::to_string(threads) : std::string("all")) << " burn-in=" << burnIn;
+    os << "method=" << method << " iterations=" << iterations << " time=" << timeSeconds << "s seed=" << seed;
+    if (rank != 0) os << " rank=" << rank;
+    os << " threads=" << (threads > 0 ? std::to_string(threads) : std::string("all")) << " burn-in=" << burnIn;
     return os.str();
 }
 

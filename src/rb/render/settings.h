@@ -15,6 +15,9 @@ struct RenderSettings {
     /// Wall-clock limit in seconds; 0 = none. With both set, whichever comes first.
     double timeSeconds = 0;
     uint64_t seed = 1;
+    /// Which chain of a run of several this is (its MPI rank, or --rank):
+    /// the integrator draws from streams::rankSeed(seed, rank) (createIntegrator).
+    int64_t rank = 0;
     /// Worker threads; 0 = all hardware threads.
     int threads = 0;
     bool quiet = false;
@@ -38,6 +41,8 @@ inline const OptionTable<RenderSettings>& runParameters() {
                         "iterations to run (samples per pixel for path; not given: the method's default)"),
         numberOption<O>("time", &O::timeSeconds, 0, 1e9, "stop after this many seconds"),
         numberOption<O>("seed", &O::seed, 0, 0x1p62, "random seed; the same seed and thread count give the same image"),
+        numberOption<O>("rank", &O::rank, 0, 0x1p30,
+                        "run chain R of a run of several (an MPI rank's, alone; merge the pieces with raybundle merge)"),
         numberOption<O>("threads", &O::threads, 0, 4096, "worker threads (0 = all cores)"),
         numberOption<O>("burn-in", &O::burnIn, 0, 0x1p62, "discard the first K iterations (stochastic iteration)"),
     };

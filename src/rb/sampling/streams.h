@@ -14,6 +14,10 @@
 //   [0x17e3b0000, +2^24)          the item buffer, per image row
 //   [0x2d1 · 2^52, +2^52)         the patches' shadow rays: (iteration << 20) + chunk
 //   [0x2e1 · 2^52, +2^52)         the eye's shadow rays: (round << 20) + row task
+//
+// Across the chains of one run (MPI ranks, `--rank`) the seed differs
+// instead: rankSeed(seed, rank) seeds chain `rank`, and every stream above
+// is drawn under it.
 
 #include <cstdint>
 
@@ -41,5 +45,18 @@ constexpr uint64_t itemBufferRow(uint64_t y) { return kItemBuffer + y; }
 constexpr uint64_t patchDirect(uint64_t iteration, uint64_t chunk) { return kPatchDirect + (iteration << 20) + chunk; }
 /// The eye's shadow rays of one round, row task by row task.
 constexpr uint64_t eyeDirect(uint64_t round, uint64_t task) { return kEyeDirect + (round << 20) + task; }
+
+/// The seed of chain `rank` of a run seeded `seed` (its MPI rank, or
+/// `--rank`). Rank 0 keeps the seed, so a run of one rank is a plain run bit
+/// for bit; the others take a splitmix64 finalizer of seed + rank·φ·2^64,
+/// a bijection of rank for each seed, so no two ranks of a run share a
+/// generator.
+constexpr uint64_t rankSeed(uint64_t seed, uint64_t rank) {
+    if (rank == 0) return seed;
+    uint64_t z = seed + rank * 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
 
 }  // namespace rb::streams

@@ -48,5 +48,15 @@ TEST(Streams, TheUsesOfOneRunHaveDisjointRanges) {
               streams::kDirectView);
 }
 
+TEST(Streams, RankZeroKeepsTheSeedAndNoTwoRanksShareOne) {
+    EXPECT_EQ(streams::rankSeed(7, 0), 7u);
+    // The ranks of a few runs with small seeds, and those seeds themselves: all distinct.
+    std::vector<uint64_t> seeds;
+    for (uint64_t seed = 0; seed < 16; ++seed)
+        for (uint64_t rank = 0; rank < 256; ++rank) seeds.push_back(streams::rankSeed(seed, rank));
+    std::sort(seeds.begin(), seeds.end());
+    EXPECT_EQ(std::adjacent_find(seeds.begin(), seeds.end()), seeds.end());
+}
+
 }  // namespace
 }  // namespace rb

@@ -3,6 +3,7 @@
 #include "rb/core/error.h"
 #include "rb/core/text.h"
 #include "rb/sampling/sequences.h"
+#include "rb/sampling/streams.h"
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/light/light.h"
 #include "rb/transport/path_tracer/path_tracer.h"
@@ -139,9 +140,12 @@ std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSet
                                              const ParameterSet& parameters) {
     const Method& method = findMethod(settings.method);
     for (const auto& row : runParameters()) parameters.read(row.spec);
+    // Every stream of the chain is drawn under its rank's seed (streams.h).
+    RenderSettings chain = settings;
+    chain.seed = streams::rankSeed(settings.seed, uint64_t(settings.rank));
     std::unique_ptr<Integrator> integrator;
     try {
-        integrator = method.create(scene, settings, parameters);
+        integrator = method.create(scene, chain, parameters);
     } catch (const ParameterError& e) {
         parameters.rethrow(e);
     }

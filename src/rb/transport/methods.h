@@ -50,9 +50,10 @@ RenderSettings applyRunParameters(const ParameterSet& parameters, RenderSettings
 /// belongs to: what can be checked before the scene loads.
 void checkParameters(const Method& method, const ParameterSet& parameters);
 
-/// findMethod(settings.method).create(...), then every parameter that neither
-/// the run nor the method read is an InputError at its origin that names the
-/// methods it belongs to.
+/// findMethod(settings.method).create(...) with the seed of settings.rank's
+/// chain (streams::rankSeed), then every parameter that neither the run nor
+/// the method read is an InputError at its origin that names the methods it
+/// belongs to.
 std::unique_ptr<Integrator> createIntegrator(const Scene& scene, const RenderSettings& settings,
                                              const ParameterSet& parameters);
 

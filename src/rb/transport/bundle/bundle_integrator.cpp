@@ -27,6 +27,10 @@ public:
     }
     Film image() const override { return m_iteration.image(); }
     std::vector<const ImageSum*> imageSums() const override { return m_iteration.imageSums(); }
+    /// The iterations estimated: after burn-in, and under D-step from the
+    /// first walk start on; the eye's direct light and the gather, estimated
+    /// in some of them, are averages of their own inside each image.
+    int64_t estimateCount() const override { return m_iteration.estimates(); }
     std::string describe() const override {
         std::ostringstream os;
         os << m_iteration.options().describe() << " map=" << m_iteration.mapResolution()

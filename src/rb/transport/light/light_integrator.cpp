@@ -123,6 +123,10 @@ public:
                              {{&m_image, double(m_walkLength) / double(m_image.count)}}, &m_direct);
     }
     std::vector<const ImageSum*> imageSums() const override { return {&m_image}; }
+    /// K, the units of all chains that count (steps for light, paths for
+    /// lighttrace, after burn-in): the image is M·Le + (D/K)·Σ splats, so runs
+    /// weighted by K pool their splats (and average their M·Le images).
+    int64_t estimateCount() const override { return m_image.count; }
 
     std::string unitName() const override { return "iterations"; }
 

@@ -22,6 +22,8 @@ public:
     void iterate(int64_t index) override;
     Film image() const override;
     std::vector<const ImageSum*> imageSums() const override { return {&m_image}; }
+    /// Samples per pixel (the path tracer has no burn-in).
+    int64_t estimateCount() const override { return m_image.count; }
     std::string unitName() const override { return "spp"; }
     std::string describe() const override;
 
