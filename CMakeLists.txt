@@ -14,6 +14,7 @@ option(RB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(RB_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
 option(RB_FUZZ "Build the libFuzzer programs of the scene readers (clang only; fuzz/)" OFF)
+option(RB_MPI "Run the chains of a render as MPI ranks under mpirun (Open MPI; docs/cluster.md)" ON)
 
 # Warnings apply to our targets only, through this interface library.
 add_library(rb_warnings INTERFACE)
@@ -47,6 +48,11 @@ find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+if(RB_MPI)
+  # The C API only: Open MPI's deprecated C++ bindings stay out of our headers.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 if(RB_BUILD_TESTS)
   enable_testing()

@@ -54,6 +54,19 @@ void requireFinite(const std::string& flag, double value, double lo) {
     }
 }
 
+std::string commandLineText(int argc, const char* const* argv) {
+    std::string line;
+    for (int i = 0; i < argc; ++i) {
+        const std::string arg = argv[i];
+        const bool plain = !arg.empty() && arg.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                                 "0123456789_./:=,+-") == std::string::npos;
+        std::string quoted = "'";
+        for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        line += (i ? " " : "") + (plain ? arg : quoted + "'");
+    }
+    return line;
+}
+
 LoadOptions SceneFlags::loadOptions() const {
     LoadOptions o;
     if (patches < 0) throw InputError("--patches: must be >= 0, got " + std::to_string(patches));

@@ -59,4 +59,8 @@ void checkOutputPath(const std::string& flag, const std::string& path, const std
 /// Throws InputError "--flag: value is not a finite number >= lo" etc.
 void requireFinite(const std::string& flag, double value, double lo);
 
+/// argv as one line a shell would read back: arguments with anything but
+/// [A-Za-z0-9_./:=,+-] in single quotes. Images carry it as their provenance.
+std::string commandLineText(int argc, const char* const* argv);
+
 }  // namespace rb::cli

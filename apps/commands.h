@@ -19,6 +19,7 @@ struct RenderCommand {
     std::string output, png;
     double exposure = 0;
     std::string displayServer;  ///< HOST:PORT of a tev viewer; empty: none
+    std::string invocation;     ///< the whole command, for the image's provenance
 };
 
 struct InfoCommand {
@@ -57,6 +58,16 @@ struct ConvertCommand {
     int run();
     CLI::App* app;
     std::string scene, output;
+};
+
+struct MergeCommand {
+    explicit MergeCommand(CLI::App& parent);
+    int run();
+    CLI::App* app;
+    std::vector<std::string> inputs;
+    std::string output;
+    bool quiet = false;
+    std::string invocation;  ///< the whole command, for the merged image's provenance
 };
 
 struct PlotCommand {

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
     rb::cli::ConvergeCommand converge(app);
     rb::cli::PlotCommand plot(app);
     rb::cli::ConvertCommand convert(app);
+    rb::cli::MergeCommand merge(app);
+    render.invocation = merge.invocation = rb::cli::commandLineText(argc, argv);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand(converge.app)) return converge.run();
         if (app.got_subcommand(plot.app)) return plot.run();
         if (app.got_subcommand(convert.app)) return convert.run();
+        if (app.got_subcommand(merge.app)) return merge.run();
     } catch (const rb::InputError& e) {
         std::fprintf(stderr, "raybundle: %s\n", e.what());
         return rb::kInputErrorExitCode;

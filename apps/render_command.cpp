@@ -1,14 +1,20 @@
 #include "commands.h"
 
 #include "rb/core/error.h"
+#include "rb/core/version.h"
 #include "rb/image/image_io.h"
+#include "rb/image/provenance.h"
 #include "rb/render/display_server.h"
 #include "rb/render/interrupt.h"
 #include "rb/render/progress.h"
+#include "rb/render/ranks.h"
 #include "rb/render/render_loop.h"
+#include "rb/scene/scene_hash.h"
 
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -64,17 +70,40 @@ int RenderCommand::run() {
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
     auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
+    // After everything every rank checks alike, so that bad input fails
+    // before MPI starts. Rank 0 alone speaks and writes (docs/cluster.md).
+    const MpiSession mpi;
+    const Ranks& ranks = mpi.ranks();
+    if (launchedByMpirun()) {
+        if (run.parameters.has("rank")) run.parameters.fail("rank", "not under mpirun, where each process is a rank");
+        settings.rank = ranks.rank();
+        settings.quiet = settings.quiet || !ranks.root();
+    }
     auto integrator = createIntegrator(*scene, settings, run.parameters);
     if (!settings.quiet) {
         std::fprintf(stderr, "raybundle: %s: %zu patches, %dx%d\n", sceneFlags.scene.c_str(), scene->patches().size(),
                      scene->camera().width(), scene->camera().height());
         std::fprintf(stderr, "raybundle: %s\nraybundle: %s\n", settings.describe().c_str(),
                      integrator->describe().c_str());
+        if (ranks.size() > 1) std::fprintf(stderr, "raybundle: %d MPI ranks, one chain each\n", ranks.size());
     }
+    // The image's provenance (image/provenance.h): one chain per rank, with
+    // the estimate counts of the last combine.
+    const std::string sceneHash = sceneHashHex(*scene);
+    const auto started = std::chrono::steady_clock::now();
+    auto provenance = [&](int64_t iterations) {
+        Provenance p{projectVersion(), settings.method, sceneFlags.scene, sceneHash, invocation,
+                     run.parameters.toJson().dump(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), {}, {}};
+        for (size_t r = 0; r < ranks.combinedEstimates().size(); ++r)
+            p.chains.push_back({settings.seed, ranks.size() > 1 ? int64_t(r) : settings.rank, iterations,
+                                ranks.combinedEstimates()[r]});
+        return p;
+    };
     // The EXR and the PNG appear together or not at all.
-    auto writeOutputs = [&](const Film& image) {
+    auto writeOutputs = [&](const Film& image, int64_t iterations) {
         AtomicFileSet outputs;
-        writeExr(output, image, &outputs);
+        writeExr(output, image, &outputs, provenanceAttributes(provenance(iterations)));
         if (!png.empty()) writePng(png, image, float(exposure), &outputs);
         outputs.commit();
     };
@@ -89,29 +118,33 @@ int RenderCommand::run() {
     });
     std::function<void(const Film&, int64_t)> sendToDisplay;
     const std::string displayName = std::filesystem::path(output).filename().string();
-    if (app->count("--display-server") > 0 && display.connect(displayServer))
+    if (app->count("--display-server") > 0 && ranks.root() && display.connect(displayServer))
         sendToDisplay = [&](const Film& image, int64_t) { display.send(image, displayName); };
     const InterruptGuard interrupts;
     RenderStats stats = runProgressive(
-        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); }, sendToDisplay);
-    if (sendToDisplay) sendToDisplay(integrator->image(), stats.iterations);
+        *integrator, settings, [&](const Film& image, int64_t done) { writeOutputs(image, done); }, sendToDisplay, 1,
+        ranks);
+    const Film image = ranks.combine(integrator->image(), integrator->estimateCount());
+    if (!ranks.root()) return stats.signal != 0 ? 128 + stats.signal : 0;
+    if (sendToDisplay) sendToDisplay(image, stats.iterations);
     if (stats.signal != 0) {
         // Stopped between iterations: with progressive output the image so far
         // is as valid as any progressive write; without, nothing is written.
         const bool progressive = settings.writeEveryIterations > 0 || settings.writeEverySeconds > 0;
-        if (progressive) writeOutputs(integrator->image());
+        if (progressive) writeOutputs(image, stats.iterations);
         std::fprintf(stderr, "raybundle: interrupted by %s after %lld %s; %s\n",
                      stats.signal == SIGINT ? "SIGINT" : "SIGTERM", (long long)stats.iterations,
                      integrator->unitName().c_str(),
                      progressive ? ("wrote " + output).c_str() : "nothing written (--write-every-seconds keeps partial images)");
         return 128 + stats.signal;
     }
-    Film image = integrator->image();
-    writeOutputs(image);
+    writeOutputs(image, stats.iterations);
     if (!settings.quiet)
-        std::fprintf(stderr, "raybundle: %lld %s in %.2f s (%.2f/s); wrote %s%s%s\n", (long long)stats.iterations,
-                     integrator->unitName().c_str(), stats.seconds, double(stats.iterations) / stats.seconds,
-                     output.c_str(), png.empty() ? "" : " and ", png.c_str());
+        std::fprintf(stderr, "raybundle: %lld %s%s in %.2f s (%.2f/s); wrote %s%s%s\n", (long long)stats.iterations,
+                     integrator->unitName().c_str(),
+                     ranks.size() > 1 ? (" on each of " + std::to_string(ranks.size()) + " ranks").c_str() : "",
+                     stats.seconds, double(stats.iterations) / stats.seconds, output.c_str(), png.empty() ? "" : " and ",
+                     png.c_str());
     return 0;
 }
 

@@ -15,6 +15,7 @@ packages=(
   libpcg-cpp-dev       # PCG32 random numbers
   libtinyobjloader-dev # OBJ/MTL meshes
   libtinygltf-dev      # glTF 2.0 scenes
+  libopenmpi-dev openmpi-bin  # MPI ranks: one chain per rank under mpirun (docs/cluster.md)
   libgtest-dev libgmock-dev  # tests
   openimageio-tools    # tests only: idiff, the cross-check of compare's RMSE and mean error
   libbenchmark-dev     # benchmarks

@@ -1,9 +1,19 @@
 # End-to-end tests of the raybundle binary: exit codes, one-line errors, no
 # partial outputs, determinism across runs.
-add_executable(cli_tests cli_test.cpp)
+add_executable(cli_tests cli_test.cpp merge_test.cpp)
 target_link_libraries(cli_tests PRIVATE rb_image GTest::gtest_main rb_warnings)
 target_compile_definitions(cli_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundle>"
   RB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests raybundle)
 gtest_discover_tests(cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_subdirectory(scenes)
+
+# The same under mpirun: one chain per rank (docs/cluster.md).
+if(RB_MPI)
+  add_executable(mpi_tests mpi_test.cpp)
+  target_link_libraries(mpi_tests PRIVATE rb_image GTest::gtest_main rb_warnings)
+  target_compile_definitions(mpi_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundle>"
+    RB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_tests raybundle)
+  gtest_discover_tests(mpi_tests PROPERTIES LABELS mpi DISCOVERY_TIMEOUT 60)
+endif()

@@ -4,9 +4,9 @@
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 rb_module(NAME image
-  SOURCES film.cpp image_sum.cpp image_io.cpp image_compare.cpp exr_io.cpp png_io.cpp stb_io.cpp
+  SOURCES film.cpp image_sum.cpp image_io.cpp image_compare.cpp exr_io.cpp png_io.cpp stb_io.cpp provenance.cpp
   DEPS rb_core
   PRIVATE_DEPS OpenEXR::OpenEXR PNG::PNG TBB::tbb ${STB_LIBRARY}
-  TESTS image_io_test.cpp image_compare_test.cpp image_merge_test.cpp
+  TESTS image_io_test.cpp image_compare_test.cpp provenance_test.cpp image_merge_test.cpp
   TEST_DEPS OpenEXR::OpenEXR PNG::PNG)
 target_include_directories(rb_image SYSTEM PRIVATE ${STB_INCLUDE_DIR})

@@ -8,6 +8,7 @@
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
 #include <Iex.h>
 
 #include <algorithm>
@@ -62,9 +63,10 @@ private:
 
 }  // namespace
 
-std::vector<char> encodeExr(const Film& film) {
+std::vector<char> encodeExr(const Film& film, const ImageAttributes& attributes) {
     RB_CHECK(film.width() > 0 && film.height() > 0);
     Imf::Header header(film.width(), film.height());
+    for (const auto& [name, value] : attributes) header.insert(name, Imf::StringAttribute(value));
     // ZIP is lossless, so a written film reads back bit for bit.
     header.compression() = Imf::ZIP_COMPRESSION;
     const char* names[3] = {"R", "G", "B"};
@@ -85,11 +87,17 @@ std::vector<char> encodeExr(const Film& film) {
     return std::move(stream.bytes());
 }
 
-Film decodeExr(const std::vector<char>& bytes, const std::string& path) {
+Film decodeExr(const std::vector<char>& bytes, const std::string& path, ImageAttributes* attributes) {
     try {
         MemoryIStream stream(bytes, path);
         Imf::InputFile file(stream);
         if (!file.isComplete()) throw InputError(FileLoc{path}, "OpenEXR image is truncated");
+        if (attributes) {
+            attributes->clear();
+            for (auto a = file.header().begin(); a != file.header().end(); ++a)
+                if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&a.attribute()))
+                    (*attributes)[a.name()] = text->value();
+        }
         const Imf::ChannelList& channels = file.header().channels();
         bool hasRgb = channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B");
         bool greyOnly = !hasRgb && channels.findChannel("Y") && !channels.findChannel("R") &&

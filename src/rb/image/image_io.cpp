@@ -43,8 +43,8 @@ void writeBytesAtomically(const std::string& path, const std::vector<char>& byte
 
 }  // namespace
 
-void writeExr(const std::string& path, const Film& film, AtomicFileSet* together) {
-    writeBytesAtomically(path, detail::encodeExr(film), together);
+void writeExr(const std::string& path, const Film& film, AtomicFileSet* together, const ImageAttributes& attributes) {
+    writeBytesAtomically(path, detail::encodeExr(film, attributes), together);
 }
 
 void writePng(const std::string& path, const Film& film, float exposureStops, AtomicFileSet* together) {
@@ -123,10 +123,12 @@ Film decodePfm(const std::vector<char>& bytes, const std::string& path) {
 
 }  // namespace
 
-Film readImage(const std::string& path) {
+Film readImage(const std::string& path, ImageAttributes* attributes) {
     std::vector<char> bytes = readAllBytes(path);
     auto byte = [&](size_t i) { return i < bytes.size() ? static_cast<unsigned char>(bytes[i]) : 0u; };
-    if (byte(0) == 0x76 && byte(1) == 0x2f && byte(2) == 0x31 && byte(3) == 0x01) return detail::decodeExr(bytes, path);
+    if (attributes) attributes->clear();
+    if (byte(0) == 0x76 && byte(1) == 0x2f && byte(2) == 0x31 && byte(3) == 0x01)
+        return detail::decodeExr(bytes, path, attributes);
     if (byte(0) == 'P' && (byte(1) == 'F' || byte(1) == 'f') && std::isspace(int(byte(2))))
         return decodePfm(bytes, path);
     static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};

@@ -5,21 +5,30 @@
 #include "rb/core/atomic_file.h"
 #include "rb/image/film.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
 namespace rb {
 
-/// Linear 32-bit float RGB OpenEXR; staged into `together` (atomic_file.h)
-/// when given, to appear with the command's other outputs.
-void writeExr(const std::string& path, const Film& film, AtomicFileSet* together = nullptr);
+/// Text attributes of an image file by name: an OpenEXR's string attributes,
+/// such as the provenance raybundle writes (image/provenance.h).
+using ImageAttributes = std::map<std::string, std::string>;
+
+/// Linear 32-bit float RGB OpenEXR (read back bit for bit) with `attributes`
+/// as string attributes of its header; staged into `together`
+/// (atomic_file.h) when given, to appear with the command's other outputs.
+void writeExr(const std::string& path, const Film& film, AtomicFileSet* together = nullptr,
+              const ImageAttributes& attributes = {});
 /// 8-bit sRGB PNG after scaling by 2^exposureStops and clamping to [0,1].
 void writePng(const std::string& path, const Film& film, float exposureStops = 0.0f, AtomicFileSet* together = nullptr);
 /// Reads an OpenEXR (RGB channels), a PFM (colour "PF" or grey "Pf"), a PNG
 /// (8 or 16 bits, decoded from sRGB to linear with the exact curve, alpha
 /// ignored) or a Radiance HDR (RGBE), chosen by content. Throws InputError
 /// naming the path for anything else: a missing, truncated or garbled file.
-Film readImage(const std::string& path);
+/// An OpenEXR's string attributes go to `attributes` when given (the other
+/// formats have none).
+Film readImage(const std::string& path, ImageAttributes* attributes = nullptr);
 
 /// Error metrics of `test` against `reference`, over all pixels and channels.
 struct ImageErrors {

@@ -5,6 +5,7 @@
 // silently truncated file (OpenEXR swallows errors in its destructors).
 
 #include "rb/image/film.h"
+#include "rb/image/image_io.h"
 
 #include <string>
 #include <vector>
@@ -15,10 +16,12 @@ namespace rb::detail {
 /// InputError naming `targetPath` on failure.
 void writeBytes(const std::string& tmpPath, const std::string& targetPath, const std::vector<char>& bytes);
 
-/// Encodes a film as an OpenEXR file with FLOAT R, G, B channels.
-std::vector<char> encodeExr(const Film& film);
-/// Decodes OpenEXR bytes (R, G, B, or Y only as grey); throws InputError naming `path`.
-Film decodeExr(const std::vector<char>& bytes, const std::string& path);
+/// Encodes a film as an OpenEXR file with FLOAT R, G, B channels and
+/// `attributes` as string attributes.
+std::vector<char> encodeExr(const Film& film, const ImageAttributes& attributes = {});
+/// Decodes OpenEXR bytes (R, G, B, or Y only as grey), and its string
+/// attributes into `attributes` when given; throws InputError naming `path`.
+Film decodeExr(const std::vector<char>& bytes, const std::string& path, ImageAttributes* attributes = nullptr);
 
 /// Encodes an 8-bit sRGB PNG of film · 2^exposureStops.
 std::vector<char> encodePng(const Film& film, float exposureStops);

@@ -10,7 +10,8 @@ namespace rb {
 
 RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
                            const std::function<void(const Film&, int64_t)>& checkpoint,
-                           const std::function<void(const Film&, int64_t)>& display, double displayPeriodSeconds) {
+                           const std::function<void(const Film&, int64_t)>& display, double displayPeriodSeconds,
+                           const Ranks& ranks) {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -25,20 +26,28 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
         integrator.iterate(done);
         ++done;
         progress.update(done);
-        if ((signal = interruptSignal()) != 0) break;
-        if (budgetReached(settings, done, elapsed())) break;
+        LoopDecision mine;
+        mine.signal = interruptSignal();
+        mine.stop = budgetReached(settings, done, elapsed());
         if (checkpoint) {
             bool byCount = settings.writeEveryIterations > 0 && done % settings.writeEveryIterations == 0;
             bool byTime = settings.writeEverySeconds > 0 && elapsed() - lastWrite >= settings.writeEverySeconds;
-            if (byCount || byTime) {
-                checkpoint(integrator.image(), done);
-                lastWrite = elapsed();
-            }
+            mine.write = byCount || byTime;
         }
         // From the end of the previous send, so a slow link to the viewer
         // leaves the render at least displayPeriodSeconds between sends.
-        if (display && (done == 1 || elapsed() - lastDisplay >= displayPeriodSeconds)) {
-            display(integrator.image(), done);
+        mine.display = display && (done == 1 || elapsed() - lastDisplay >= displayPeriodSeconds);
+        const LoopDecision agreed = ranks.agree(mine);
+        if ((signal = agreed.signal) != 0) break;
+        if (agreed.stop) break;
+        if (agreed.write) {
+            const Film image = ranks.combine(integrator.image(), integrator.estimateCount());
+            if (ranks.root()) checkpoint(image, done);
+            lastWrite = elapsed();
+        }
+        if (agreed.display) {
+            const Film image = ranks.combine(integrator.image(), integrator.estimateCount());
+            if (ranks.root()) display(image, done);
             lastDisplay = elapsed();
         }
     }

@@ -1,0 +1,33 @@
+#include "commands.h"
+
+#include "rb/core/error.h"
+#include "rb/image/image_io.h"
+#include "rb/render/merge.h"
+
+#include <cstdio>
+
+namespace rb::cli {
+
+MergeCommand::MergeCommand(CLI::App& parent) {
+    app = parent.add_subcommand("merge", "Combine independent runs of one render (MPI ranks, --rank pieces, other "
+                                         "seeds) into one EXR, weighted by their estimate counts; docs/cluster.md");
+    app->add_option("images", inputs, "EXR images raybundle render wrote, of the same scene, method and parameters")
+        ->required();
+    app->add_option("-o,--output", output, "The merged EXR")->required();
+    app->add_flag("-q,--quiet", quiet, "No summary line on stderr");
+}
+
+int MergeCommand::run() {
+    if (output.empty()) throw InputError("--output: the file name is empty");
+    checkOutputPath("--output", output, ".exr");
+    RunMerge merge(invocation);
+    for (const std::string& path : inputs) merge.add(readMergePart(path));
+    const Merged merged = merge.result();
+    writeExr(output, merged.image, nullptr, provenanceAttributes(merged.provenance));
+    if (!quiet)
+        std::fprintf(stderr, "raybundle: merged %zu images, %zu chains, %lld estimates; wrote %s\n", inputs.size(),
+                     merged.provenance.chains.size(), (long long)merged.provenance.estimates(), output.c_str());
+    return 0;
+}
+
+}  // namespace rb::cli
