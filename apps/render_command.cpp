@@ -72,8 +72,8 @@ int RenderCommand::run() {
     auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
     // After everything every rank checks alike, so that bad input fails
     // before MPI starts. Rank 0 alone speaks and writes (docs/cluster.md).
-    const MpiSession mpi;
-    const Ranks& ranks = mpi.ranks();
+    MpiSession mpi;
+    Ranks& ranks = mpi.ranks();
     if (launchedByMpirun()) {
         if (run.parameters.has("rank")) run.parameters.fail("rank", "not under mpirun, where each process is a rank");
         settings.rank = ranks.rank();
@@ -88,22 +88,22 @@ int RenderCommand::run() {
         if (ranks.size() > 1) std::fprintf(stderr, "raybundle: %d MPI ranks, one chain each\n", ranks.size());
     }
     // The image's provenance (image/provenance.h): one chain per rank, with
-    // the estimate counts of the last combine.
+    // its counts at the last combine.
     const std::string sceneHash = sceneHashHex(*scene);
     const auto started = std::chrono::steady_clock::now();
-    auto provenance = [&](int64_t iterations) {
+    auto provenance = [&] {
         Provenance p{projectVersion(), settings.method, sceneFlags.scene, sceneHash, invocation,
                      run.parameters.toJson().dump(),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), {}, {}};
-        for (size_t r = 0; r < ranks.combinedEstimates().size(); ++r)
-            p.chains.push_back({settings.seed, ranks.size() > 1 ? int64_t(r) : settings.rank, iterations,
-                                ranks.combinedEstimates()[r]});
+        for (size_t r = 0; r < ranks.combined().size(); ++r)
+            p.chains.push_back({settings.seed, ranks.size() > 1 ? int64_t(r) : settings.rank,
+                                ranks.combined()[r].iterations, ranks.combined()[r].estimates});
         return p;
     };
     // The EXR and the PNG appear together or not at all.
-    auto writeOutputs = [&](const Film& image, int64_t iterations) {
+    auto writeOutputs = [&](const Film& image) {
         AtomicFileSet outputs;
-        writeExr(output, image, &outputs, provenanceAttributes(provenance(iterations)));
+        writeExr(output, image, &outputs, provenanceAttributes(provenance()));
         if (!png.empty()) writePng(png, image, float(exposure), &outputs);
         outputs.commit();
     };
@@ -122,28 +122,31 @@ int RenderCommand::run() {
         sendToDisplay = [&](const Film& image, int64_t) { display.send(image, displayName); };
     const InterruptGuard interrupts;
     RenderStats stats = runProgressive(
-        *integrator, settings, [&](const Film& image, int64_t done) { writeOutputs(image, done); }, sendToDisplay, 1,
-        ranks);
-    const Film image = ranks.combine(integrator->image(), integrator->estimateCount());
+        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); }, sendToDisplay, 1, &ranks);
+    const Film image = ranks.combine(integrator->image(), {stats.iterations, integrator->estimateCount()});
     if (!ranks.root()) return stats.signal != 0 ? 128 + stats.signal : 0;
     if (sendToDisplay) sendToDisplay(image, stats.iterations);
     if (stats.signal != 0) {
         // Stopped between iterations: with progressive output the image so far
         // is as valid as any progressive write; without, nothing is written.
         const bool progressive = settings.writeEveryIterations > 0 || settings.writeEverySeconds > 0;
-        if (progressive) writeOutputs(image, stats.iterations);
+        if (progressive) writeOutputs(image);
         std::fprintf(stderr, "raybundle: interrupted by %s after %lld %s; %s\n",
                      stats.signal == SIGINT ? "SIGINT" : "SIGTERM", (long long)stats.iterations,
                      integrator->unitName().c_str(),
                      progressive ? ("wrote " + output).c_str() : "nothing written (--write-every-seconds keeps partial images)");
         return 128 + stats.signal;
     }
-    writeOutputs(image, stats.iterations);
+    writeOutputs(image);
+    int64_t iterations = 0;  // of all ranks
+    for (const RankCounts& c : ranks.combined()) iterations += c.iterations;
     if (!settings.quiet)
-        std::fprintf(stderr, "raybundle: %lld %s%s in %.2f s (%.2f/s); wrote %s%s%s\n", (long long)stats.iterations,
+        std::fprintf(stderr, "raybundle: %lld %s%s in %.2f s (%.2f/s); wrote %s%s%s\n", (long long)iterations,
                      integrator->unitName().c_str(),
-                     ranks.size() > 1 ? (" on each of " + std::to_string(ranks.size()) + " ranks").c_str() : "",
-                     stats.seconds, double(stats.iterations) / stats.seconds, output.c_str(), png.empty() ? "" : " and ",
+                     ranks.size() > 1 ? (" on " + std::to_string(ranks.size()) + " ranks (rank 0: " +
+                                         std::to_string(stats.iterations) + ")").c_str()
+                                      : "",
+                     stats.seconds, double(iterations) / stats.seconds, output.c_str(), png.empty() ? "" : " and ",
                      png.c_str());
     return 0;
 }

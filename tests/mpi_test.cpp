@@ -61,8 +61,8 @@ TEST_F(MpiTest, OneRankIsAPlainRunAndThreadsPerRankKeepTheImage) {
 }
 
 TEST_F(MpiTest, RankZeroWritesAloneWithEveryChainInTheProvenance) {
-    // Progressive writes are collective too; the time budget is rank 0's and
-    // every rank stops after the same iteration.
+    // Progressive writes are collective too; the time budget is rank 0's,
+    // and each rank counts its own iterations and estimates.
     const RunResult r = runCli("render furnace --resolution 12x10 --time 0.5 --write-every 2 -q -o " + out("t.exr"),
                                mpirun(2));
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -77,8 +77,10 @@ TEST_F(MpiTest, RankZeroWritesAloneWithEveryChainInTheProvenance) {
     ASSERT_EQ(p->chains.size(), 2u);
     EXPECT_EQ(p->chains[0].rank, 0);
     EXPECT_EQ(p->chains[1].rank, 1);
-    EXPECT_EQ(p->chains[0].iterations, p->chains[1].iterations);
-    EXPECT_GT(p->chains[0].estimates, 0);
+    for (const rb::ChainRecord& c : p->chains) {
+        EXPECT_GT(c.iterations, 0);
+        EXPECT_EQ(c.estimates, c.iterations) << "bundle without burn-in";
+    }
 }
 
 TEST_F(MpiTest, RankIsNotAFlagUnderMpirun) {

@@ -9,11 +9,18 @@
 
 namespace rb {
 
+/// The iterations are spent after `done` (at least one): all of them, or the
+/// one a run without a budget gets.
+inline bool iterationsSpent(const RenderSettings& s, int64_t done) {
+    return s.iterations > 0 ? done >= s.iterations : s.timeSeconds <= 0;
+}
+/// The time is spent after `elapsedSeconds`.
+inline bool timeSpent(const RenderSettings& s, double elapsedSeconds) {
+    return s.timeSeconds > 0 && elapsedSeconds >= s.timeSeconds;
+}
 /// `done` iterations (at least one) have run in `elapsedSeconds`.
 inline bool budgetReached(const RenderSettings& s, int64_t done, double elapsedSeconds) {
-    if (s.iterations > 0 && done >= s.iterations) return true;
-    if (s.timeSeconds > 0 && elapsedSeconds >= s.timeSeconds) return true;
-    return s.iterations <= 0 && s.timeSeconds <= 0;
+    return iterationsSpent(s, done) || timeSpent(s, elapsedSeconds);
 }
 
 }  // namespace rb

@@ -4,8 +4,10 @@
 #include "rb/core/error.h"
 #include "rb/image/image_sum.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <exception>
+#include <thread>
 
 #ifdef RB_HAVE_MPI
 #include <mpi.h>
@@ -13,50 +15,83 @@
 
 namespace rb {
 
-namespace {
-[[maybe_unused]] constexpr int kImageTag = 14;  // the issue that brought ranks in
-}  // namespace
-
 bool launchedByMpirun() { return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMIX_RANK"); }
 
 // Without MPI a run has one rank (MpiSession refuses mpirun), and one rank
 // makes no MPI call.
 
-LoopDecision Ranks::agree(const LoopDecision& mine) const {
-    if (m_size == 1) return mine;
+struct Ranks::Round {
+    /// rank 0's time up, the signal, rank 0's write and display, a rank still iterating: MAX over the ranks.
+    int values[5] = {};
+    bool open = false;
 #ifdef RB_HAVE_MPI
-    int v[4] = {root() && mine.stop, mine.signal, root() && mine.write, root() && mine.display};
-    MPI_Allreduce(MPI_IN_PLACE, v, 4, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    return {v[0] != 0, v[1], v[2] != 0, v[3] != 0};
+    MPI_Request request = MPI_REQUEST_NULL;
+#endif
+};
+
+Ranks::Ranks() : m_round(std::make_unique<Round>()) {}
+Ranks::~Ranks() = default;
+
+LoopDecision Ranks::agree(const LoopState& mine) {
+    if (m_size == 1) return {mine.iterationsDone || mine.timeUp, mine.signal, mine.write, mine.display};
+#ifdef RB_HAVE_MPI
+    Round& round = *m_round;
+    while (true) {
+        if (!round.open) {
+            round.values[0] = root() && mine.timeUp;
+            round.values[1] = mine.signal;
+            round.values[2] = root() && mine.write;
+            round.values[3] = root() && mine.display;
+            round.values[4] = !mine.iterationsDone;
+            MPI_Iallreduce(MPI_IN_PLACE, round.values, 5, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &round.request);
+            round.open = true;
+            // Looked at after the next iteration, unless there is none to do.
+            if (!mine.iterationsDone) return {};
+        }
+        int complete = 0;
+        MPI_Test(&round.request, &complete, MPI_STATUS_IGNORE);
+        if (!complete) {
+            if (!mine.iterationsDone) return {};
+            // Done, waiting for the others: poll gently, not at full speed on a core they may need.
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+            continue;
+        }
+        round.open = false;
+        const int* v = round.values;
+        const LoopDecision decided{v[0] != 0 || v[4] == 0, v[1], v[2] != 0, v[3] != 0};
+        if (decided.stop || decided.signal != 0 || decided.write || decided.display || !mine.iterationsDone)
+            return decided;
+    }
 #else
     RB_CHECK(false);
-    return mine;
+    return {};
 #endif
 }
 
-Film Ranks::combine(const Film& image, int64_t estimates) const {
-    m_combinedEstimates = {estimates};
+Film Ranks::combine(const Film& image, const RankCounts& counts) {
+    m_combined = {counts};
     // ImageMerge of one image is that image: n·x/n rounds back to x.
     if (m_size == 1) return image;
 #ifdef RB_HAVE_MPI
+    constexpr int kTag = 14;  // the issue that brought ranks in
     const int values = int(3 * image.size());
     if (!root()) {
-        int64_t header[3] = {estimates, image.width(), image.height()};
-        MPI_Send(header, 3, MPI_INT64_T, 0, kImageTag, MPI_COMM_WORLD);
-        MPI_Send(image.pixels().data(), values, MPI_FLOAT, 0, kImageTag, MPI_COMM_WORLD);
+        int64_t header[4] = {counts.iterations, counts.estimates, image.width(), image.height()};
+        MPI_Send(header, 4, MPI_INT64_T, 0, kTag, MPI_COMM_WORLD);
+        MPI_Send(image.pixels().data(), values, MPI_FLOAT, 0, kTag, MPI_COMM_WORLD);
         return Film();
     }
     // One image at a time, in rank order: rank 0 holds only the sum.
     ImageMerge merge;
-    merge.add(image, estimates);
+    merge.add(image, counts.estimates);
     Film other(image.width(), image.height());
     for (int r = 1; r < m_size; ++r) {
-        int64_t header[3];
-        MPI_Recv(header, 3, MPI_INT64_T, r, kImageTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        RB_CHECK(header[1] == image.width() && header[2] == image.height());
-        MPI_Recv(other.pixels().data(), values, MPI_FLOAT, r, kImageTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        merge.add(other, header[0]);
-        m_combinedEstimates.push_back(header[0]);
+        int64_t header[4];
+        MPI_Recv(header, 4, MPI_INT64_T, r, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        RB_CHECK(header[2] == image.width() && header[3] == image.height());
+        MPI_Recv(other.pixels().data(), values, MPI_FLOAT, r, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        merge.add(other, header[1]);
+        m_combined.push_back({header[0], header[1]});
     }
     return merge.result();
 #else

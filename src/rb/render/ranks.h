@@ -9,6 +9,7 @@
 #include "rb/image/film.h"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace rb {
@@ -17,35 +18,64 @@ namespace rb {
 /// launchers such as srun --mpi=pmix, PMIX_RANK in the environment).
 bool launchedByMpirun();
 
-/// What all ranks do after an iteration, agreed in one small allreduce:
-/// rank 0's clock decides the budget and the progressive writes, a signal on
-/// any rank stops them all.
+/// What one rank knows after an iteration of its chain.
+struct LoopState {
+    bool iterationsDone = false;  ///< its iteration budget is spent
+    bool timeUp = false;          ///< its time budget is spent (rank 0's decides)
+    int signal = 0;               ///< SIGINT or SIGTERM that asked it to stop, else 0
+    bool write = false;           ///< a progressive write is due (rank 0's decides)
+    bool display = false;         ///< the live view is due (rank 0's decides)
+};
+
+/// What all ranks do, having agreed: stop when rank 0's time is up, every
+/// rank's iterations are done or any rank had a signal; write and display
+/// when rank 0 says so.
 struct LoopDecision {
-    bool stop = false;     ///< the budget is spent (rank 0's)
-    int signal = 0;        ///< SIGINT or SIGTERM that asked to stop (any rank's), else 0
-    bool write = false;    ///< a progressive write is due (rank 0's)
-    bool display = false;  ///< the live view is due (rank 0's)
+    bool stop = false;
+    int signal = 0;
+    bool write = false;
+    bool display = false;
+};
+
+/// One rank's iterations and estimates, as combine() gathers them.
+struct RankCounts {
+    int64_t iterations = 0;
+    int64_t estimates = 0;
 };
 
 /// This process's place among the ranks of its run. A default Ranks is the
 /// one rank of a run without MPI.
 class Ranks {
 public:
+    Ranks();
+    ~Ranks();
+    Ranks(const Ranks&) = delete;
+    Ranks& operator=(const Ranks&) = delete;
     int rank() const { return m_rank; }
     int size() const { return m_size; }
     bool root() const { return m_rank == 0; }
-    /// Collective: every rank calls it after each iteration with its own view.
-    LoopDecision agree(const LoopDecision& mine) const;
+    /// Called by every rank after each iteration. One rank decides alone.
+    /// Several agree in rounds of one small non-blocking allreduce: a round
+    /// started after one iteration is looked at after the next, so each rank
+    /// iterates at its own pace and a decision reaches all of them within
+    /// about two iterations of the slowest, the same round on every rank. A
+    /// rank whose iterations are done waits here, without spinning, until
+    /// the others' are or the run stops; so an iteration budget gives every
+    /// rank exactly its iterations, and a time budget (rank 0's clock) lets
+    /// the faster ranks do more.
+    LoopDecision agree(const LoopState& mine);
     /// Collective: on rank 0 the ranks' images combined in rank order
     /// (ImageMerge), an empty Film on the others.
-    Film combine(const Film& image, int64_t estimates) const;
-    /// On rank 0, every rank's estimate count in the last combine(), in rank order.
-    const std::vector<int64_t>& combinedEstimates() const { return m_combinedEstimates; }
+    Film combine(const Film& image, const RankCounts& counts);
+    /// On rank 0, every rank's counts in the last combine(), in rank order.
+    const std::vector<RankCounts>& combined() const { return m_combined; }
 
 private:
     friend class MpiSession;
     int m_rank = 0, m_size = 1;
-    mutable std::vector<int64_t> m_combinedEstimates;
+    std::vector<RankCounts> m_combined;
+    struct Round;                   ///< the round in flight (ranks.cpp: MPI stays there)
+    std::unique_ptr<Round> m_round;
 };
 
 /// Joins the MPI job for its lifetime when launchedByMpirun() (MPI_Init_thread,
@@ -58,7 +88,7 @@ public:
     ~MpiSession();
     MpiSession(const MpiSession&) = delete;
     MpiSession& operator=(const MpiSession&) = delete;
-    const Ranks& ranks() const { return m_ranks; }
+    Ranks& ranks() { return m_ranks; }
 
 private:
     Ranks m_ranks;

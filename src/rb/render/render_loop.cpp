@@ -11,7 +11,9 @@ namespace rb {
 RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
                            const std::function<void(const Film&, int64_t)>& checkpoint,
                            const std::function<void(const Film&, int64_t)>& display, double displayPeriodSeconds,
-                           const Ranks& ranks) {
+                           Ranks* ranks) {
+    Ranks one;
+    Ranks& all = ranks ? *ranks : one;
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -21,33 +23,41 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
     double lastWrite = 0, lastDisplay = 0;
     int64_t done = 0;
     int signal = 0;
+    // Among ranks, one whose iterations are done joins the others' decisions
+    // without iterating (Ranks::agree); alone, it stops.
+    bool finished = false;
     // At least one iteration, so a tiny --time still produces an image.
     while (true) {
-        integrator.iterate(done);
-        ++done;
-        progress.update(done);
-        LoopDecision mine;
+        const bool iterated = !finished;
+        if (iterated) {
+            integrator.iterate(done);
+            ++done;
+            progress.update(done);
+        }
+        LoopState mine;
+        mine.iterationsDone = finished = iterationsSpent(settings, done);
+        mine.timeUp = timeSpent(settings, elapsed());
         mine.signal = interruptSignal();
-        mine.stop = budgetReached(settings, done, elapsed());
-        if (checkpoint) {
+        if (checkpoint && iterated) {
             bool byCount = settings.writeEveryIterations > 0 && done % settings.writeEveryIterations == 0;
             bool byTime = settings.writeEverySeconds > 0 && elapsed() - lastWrite >= settings.writeEverySeconds;
             mine.write = byCount || byTime;
         }
         // From the end of the previous send, so a slow link to the viewer
         // leaves the render at least displayPeriodSeconds between sends.
-        mine.display = display && (done == 1 || elapsed() - lastDisplay >= displayPeriodSeconds);
-        const LoopDecision agreed = ranks.agree(mine);
+        mine.display = display && iterated && (done == 1 || elapsed() - lastDisplay >= displayPeriodSeconds);
+        const LoopDecision agreed = all.agree(mine);
         if ((signal = agreed.signal) != 0) break;
         if (agreed.stop) break;
+        const RankCounts counts{done, integrator.estimateCount()};
         if (agreed.write) {
-            const Film image = ranks.combine(integrator.image(), integrator.estimateCount());
-            if (ranks.root()) checkpoint(image, done);
+            const Film image = all.combine(integrator.image(), counts);
+            if (all.root()) checkpoint(image, done);
             lastWrite = elapsed();
         }
         if (agreed.display) {
-            const Film image = ranks.combine(integrator.image(), integrator.estimateCount());
-            if (ranks.root()) display(image, done);
+            const Film image = all.combine(integrator.image(), counts);
+            if (all.root()) display(image, done);
             lastDisplay = elapsed();
         }
     }

@@ -24,13 +24,14 @@ struct RenderStats {
 /// called after the first iteration and then after the first iteration that
 /// ends `displayPeriodSeconds` or more after the previous call returned;
 /// like checkpoint, never for the final image.
-/// Among `ranks` (ranks.h) every rank runs this loop with its own chain and
-/// they stop together: rank 0's budget and clock decide when to stop, write
-/// and display, a signal on any rank stops all, and checkpoint and display
-/// get the ranks' combined image on rank 0 alone.
+/// Among `ranks` (ranks.h; none: one rank) every rank runs this loop with
+/// its own chain and they stop together (Ranks::agree): each rank does its
+/// iterations, rank 0's clock decides the time, the writes and the display,
+/// a signal on any rank stops all, and checkpoint and display get the ranks'
+/// combined image on rank 0 alone.
 RenderStats runProgressive(Integrator& integrator, const RenderSettings& settings,
                            const std::function<void(const Film&, int64_t)>& checkpoint = {},
                            const std::function<void(const Film&, int64_t)>& display = {},
-                           double displayPeriodSeconds = 1, const Ranks& ranks = {});
+                           double displayPeriodSeconds = 1, Ranks* ranks = nullptr);
 
 }  // namespace rb
