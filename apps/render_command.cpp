@@ -1,14 +1,20 @@
 #include "commands.h"
 
 #include "rb/core/error.h"
+#include "rb/core/version.h"
 #include "rb/image/image_io.h"
+#include "rb/image/provenance.h"
 #include "rb/render/display_server.h"
 #include "rb/render/interrupt.h"
 #include "rb/render/progress.h"
+#include "rb/render/ranks.h"
 #include "rb/render/render_loop.h"
+#include "rb/scene/scene_hash.h"
 
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -66,6 +72,15 @@ int RenderCommand::run() {
     LoadOptions loadOptions = sceneFlags.loadOptionsFor(method);
     limitMemory(loadOptions, method, run);
     auto scene = sceneFlags.load(loadOptions);
+    // After everything every rank checks alike, so that bad input fails
+    // before MPI starts. Rank 0 alone speaks and writes (docs/cluster.md).
+    MpiSession mpi;
+    Ranks& ranks = mpi.ranks();
+    if (launchedByMpirun()) {
+        if (run.parameters.has("rank")) run.parameters.fail("rank", "not under mpirun, where each process is a rank");
+        settings.rank = ranks.rank();
+        settings.quiet = settings.quiet || !ranks.root();
+    }
     auto integrator = createIntegrator(*scene, settings, run.parameters);
     if (!settings.quiet) {
         std::fprintf(stderr, "raybundle: %s: %zu patches, %dx%d\n", sceneFlags.scene.c_str(), scene->patches().size(),
@@ -75,11 +90,25 @@ int RenderCommand::run() {
         if (method.estimateMemory)
             std::fprintf(stderr, "raybundle: memory estimate %s\n",
                          method.estimateMemory(sceneSize(*scene), run.parameters).describe().c_str());
+        if (ranks.size() > 1) std::fprintf(stderr, "raybundle: %d MPI ranks, one chain each\n", ranks.size());
     }
+    // The image's provenance (image/provenance.h): one chain per rank, with
+    // its counts at the last combine.
+    const std::string sceneHash = sceneHashHex(*scene);
+    const auto started = std::chrono::steady_clock::now();
+    auto provenance = [&] {
+        Provenance p{projectVersion(), settings.method, sceneFlags.scene, sceneHash, invocation,
+                     run.parameters.toJson().dump(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), {}, {}};
+        for (size_t r = 0; r < ranks.combined().size(); ++r)
+            p.chains.push_back({settings.seed, ranks.size() > 1 ? int64_t(r) : settings.rank,
+                                ranks.combined()[r].iterations, ranks.combined()[r].estimates});
+        return p;
+    };
     // The EXR and the PNG appear together or not at all.
     auto writeOutputs = [&](const Film& image) {
         AtomicFileSet outputs;
-        writeExr(output, image, &outputs);
+        writeExr(output, image, &outputs, provenanceAttributes(provenance()));
         if (!png.empty()) writePng(png, image, float(exposure), &outputs);
         outputs.commit();
     };
@@ -94,29 +123,36 @@ int RenderCommand::run() {
     });
     std::function<void(const Film&, int64_t)> sendToDisplay;
     const std::string displayName = std::filesystem::path(output).filename().string();
-    if (app->count("--display-server") > 0 && display.connect(displayServer))
+    if (app->count("--display-server") > 0 && ranks.root() && display.connect(displayServer))
         sendToDisplay = [&](const Film& image, int64_t) { display.send(image, displayName); };
     const InterruptGuard interrupts;
     RenderStats stats = runProgressive(
-        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); }, sendToDisplay);
-    if (sendToDisplay) sendToDisplay(integrator->image(), stats.iterations);
+        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); }, sendToDisplay, 1, &ranks);
+    const Film image = ranks.combine(integrator->image(), {stats.iterations, integrator->estimateCount()});
+    if (!ranks.root()) return stats.signal != 0 ? 128 + stats.signal : 0;
+    if (sendToDisplay) sendToDisplay(image, stats.iterations);
     if (stats.signal != 0) {
         // Stopped between iterations: with progressive output the image so far
         // is as valid as any progressive write; without, nothing is written.
         const bool progressive = settings.writeEveryIterations > 0 || settings.writeEverySeconds > 0;
-        if (progressive) writeOutputs(integrator->image());
+        if (progressive) writeOutputs(image);
         std::fprintf(stderr, "raybundle: interrupted by %s after %lld %s; %s\n",
                      stats.signal == SIGINT ? "SIGINT" : "SIGTERM", (long long)stats.iterations,
                      integrator->unitName().c_str(),
                      progressive ? ("wrote " + output).c_str() : "nothing written (--write-every-seconds keeps partial images)");
         return 128 + stats.signal;
     }
-    Film image = integrator->image();
     writeOutputs(image);
+    int64_t iterations = 0;  // of all ranks
+    for (const RankCounts& c : ranks.combined()) iterations += c.iterations;
     if (!settings.quiet)
-        std::fprintf(stderr, "raybundle: %lld %s in %.2f s (%.2f/s); wrote %s%s%s\n", (long long)stats.iterations,
-                     integrator->unitName().c_str(), stats.seconds, double(stats.iterations) / stats.seconds,
-                     output.c_str(), png.empty() ? "" : " and ", png.c_str());
+        std::fprintf(stderr, "raybundle: %lld %s%s in %.2f s (%.2f/s); wrote %s%s%s\n", (long long)iterations,
+                     integrator->unitName().c_str(),
+                     ranks.size() > 1 ? (" on " + std::to_string(ranks.size()) + " ranks (rank 0: " +
+                                         std::to_string(stats.iterations) + ")").c_str()
+                                      : "",
+                     stats.seconds, double(iterations) / stats.seconds, output.c_str(), png.empty() ? "" : " and ",
+                     png.c_str());
     return 0;
 }
 

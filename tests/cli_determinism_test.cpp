@@ -12,7 +12,7 @@
 #include <cstring>
 #include <string>
 
-using namespace rb::test;
+using namespace rb_cli_test;
 
 namespace {
 

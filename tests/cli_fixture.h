@@ -1,11 +1,11 @@
 #pragma once
-// The CLI tests' shared fixture: runs the raybundle binary with a command
-// line, captures stderr and the exit code, and checks the one-line error
-// form every input error takes (exit code 2, nothing left behind).
+// The raybundle binary as the end-to-end tests run it (cli_test.cpp,
+// merge_test.cpp, mpi_test.cpp): its exit code and stderr, and a fresh
+// output folder per test.
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -14,7 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-namespace rb::test {
+namespace rb_cli_test {
 
 namespace fs = std::filesystem;
 
@@ -23,9 +23,11 @@ struct RunResult {
     std::string err;
 };
 
-inline RunResult runCli(const std::string& args) {
+/// `raybundle args`, started by `launcher` when given (mpirun and its flags).
+inline RunResult runCli(const std::string& args, const std::string& launcher = "") {
     fs::path errFile = fs::temp_directory_path() / ("rb_cli_err_" + std::to_string(::getpid()));
-    std::string cmd = std::string(RB_CLI_PATH) + " " + args + " 2>" + errFile.string() + " >/dev/null";
+    std::string cmd = (launcher.empty() ? "" : launcher + " ") + std::string(RB_CLI_PATH) + " " + args + " 2>" +
+                      errFile.string() + " >/dev/null";
     int status = std::system(cmd.c_str());
     std::ifstream in(errFile);
     std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -66,4 +68,4 @@ protected:
     fs::path dir;
 };
 
-}  // namespace rb::test
+}  // namespace rb_cli_test

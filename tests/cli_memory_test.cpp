@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-using namespace rb::test;
+using namespace rb_cli_test;
 
 namespace {
 

@@ -2,6 +2,7 @@
 // and field, exit code 2, and leaves no output behind.
 
 #include "cli_fixture.h"
+
 #include "rb/image/image_io.h"
 
 #include <gtest/gtest.h>
@@ -13,8 +14,7 @@
 #include <string>
 #include <sys/wait.h>
 
-namespace fs = std::filesystem;
-using namespace rb::test;
+using namespace rb_cli_test;
 
 namespace {
 
