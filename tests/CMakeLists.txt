@@ -15,5 +15,12 @@ if(RB_MPI)
   target_compile_definitions(mpi_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundle>"
     RB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_tests raybundle)
-  gtest_discover_tests(mpi_tests PROPERTIES LABELS mpi DISCOVERY_TIMEOUT 60)
+  # Under the sanitizers LeakSanitizer would report what Open MPI keeps after
+  # MPI_Finalize (its components and buffers), not ours: our code takes the
+  # same paths without mpirun in cli_tests, with leak detection on.
+  set(mpi_environment "")
+  if(RB_SANITIZE)
+    set(mpi_environment ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+  gtest_discover_tests(mpi_tests PROPERTIES LABELS mpi ${mpi_environment} DISCOVERY_TIMEOUT 60)
 endif()

@@ -103,6 +103,15 @@ TEST_F(MergeTest, AMergeIsTheEstimateWeightedMeanOfItsPartsExactly) {
     EXPECT_EQ(m.provenance.chains.size(), 3u);
     EXPECT_EQ(m.provenance.parts, paths);
     EXPECT_EQ(m.provenance.sceneHash, parts[0].provenance.sceneHash);
+    // `info` shows a merge's chains and parts.
+    const fs::path listing = dir / "info.txt";
+    ASSERT_EQ(std::system((std::string(RB_CLI_PATH) + " info " + out + " > " + listing.string()).c_str()), 0);
+    std::ifstream in(listing);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("estimates   13 in 3 chains"), std::string::npos) << text;
+    EXPECT_NE(text.find("chain     seed 1 rank 1: 9 iterations, 7 estimates"), std::string::npos) << text;
+    EXPECT_NE(text.find("part      " + paths[2]), std::string::npos) << text;
+    fs::remove(listing);
     // A merge merges again, and knows the chains it holds.
     const std::string d = render("d.exr", std::string(kBundle) + " --iterations 4 --rank 2");
     EXPECT_EQ(runCli("merge " + out + " " + d + " -q -o " + (dir / "n.exr").string()).exitCode, 0);
