@@ -36,32 +36,28 @@ LoopDecision Ranks::agree(const LoopState& mine) {
     if (m_size == 1) return {mine.iterationsDone || mine.timeUp, mine.signal, mine.write, mine.display};
 #ifdef RB_HAVE_MPI
     Round& round = *m_round;
-    while (true) {
-        if (!round.open) {
-            round.values[0] = root() && mine.timeUp;
-            round.values[1] = mine.signal;
-            round.values[2] = root() && mine.write;
-            round.values[3] = root() && mine.display;
-            round.values[4] = !mine.iterationsDone;
-            MPI_Iallreduce(MPI_IN_PLACE, round.values, 5, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &round.request);
-            round.open = true;
-            // Looked at after the next iteration, unless there is none to do.
-            if (!mine.iterationsDone) return {};
-        }
-        int complete = 0;
-        MPI_Test(&round.request, &complete, MPI_STATUS_IGNORE);
-        if (!complete) {
-            if (!mine.iterationsDone) return {};
-            // Done, waiting for the others: poll gently, not at full speed on a core they may need.
-            std::this_thread::sleep_for(std::chrono::microseconds(200));
-            continue;
-        }
-        round.open = false;
-        const int* v = round.values;
-        const LoopDecision decided{v[0] != 0 || v[4] == 0, v[1], v[2] != 0, v[3] != 0};
-        if (decided.stop || decided.signal != 0 || decided.write || decided.display || !mine.iterationsDone)
-            return decided;
+    if (!round.open) {
+        round.values[0] = root() && mine.timeUp;
+        round.values[1] = mine.signal;
+        round.values[2] = root() && mine.write;
+        round.values[3] = root() && mine.display;
+        round.values[4] = !mine.iterationsDone;
+        MPI_Iallreduce(MPI_IN_PLACE, round.values, 5, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &round.request);
+        round.open = true;
+        // Looked at after the next iteration, unless there is none to do.
+        if (!mine.iterationsDone) return {};
     }
+    int complete = 0;
+    MPI_Test(&round.request, &complete, MPI_STATUS_IGNORE);
+    if (!complete) {
+        // A rank that is done comes back at once with a fresh state (its clock,
+        // a signal): let it poll gently, not at full speed on a core the others may need.
+        if (mine.iterationsDone) std::this_thread::sleep_for(std::chrono::microseconds(200));
+        return {};
+    }
+    round.open = false;
+    const int* v = round.values;
+    return {v[0] != 0 || v[4] == 0, v[1], v[2] != 0, v[3] != 0};
 #else
     RB_CHECK(false);
     return {};

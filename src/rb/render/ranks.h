@@ -59,10 +59,11 @@ public:
     /// started after one iteration is looked at after the next, so each rank
     /// iterates at its own pace and a decision reaches all of them within
     /// about two iterations of the slowest, the same round on every rank. A
-    /// rank whose iterations are done waits here, without spinning, until
-    /// the others' are or the run stops; so an iteration budget gives every
-    /// rank exactly its iterations, and a time budget (rank 0's clock) lets
-    /// the faster ranks do more.
+    /// rank whose iterations are done calls again without iterating, and is
+    /// held about 200 us a call, until the others' are done too or the run
+    /// stops; so an iteration budget gives every rank exactly its
+    /// iterations, and a time budget (rank 0's clock) lets the faster ranks
+    /// do more.
     LoopDecision agree(const LoopState& mine);
     /// Collective: on rank 0 the ranks' images combined in rank order
     /// (ImageMerge), an empty Film on the others.

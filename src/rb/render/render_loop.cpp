@@ -23,8 +23,9 @@ RenderStats runProgressive(Integrator& integrator, const RenderSettings& setting
     double lastWrite = 0, lastDisplay = 0;
     int64_t done = 0;
     int signal = 0;
-    // Among ranks, one whose iterations are done joins the others' decisions
-    // without iterating (Ranks::agree); alone, it stops.
+    // Among ranks, one whose iterations are done goes on joining the others'
+    // decisions without iterating, with its clock and signals read afresh
+    // each time (Ranks::agree); alone, it stops.
     bool finished = false;
     // At least one iteration, so a tiny --time still produces an image.
     while (true) {
