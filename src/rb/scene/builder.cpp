@@ -52,11 +52,11 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
         const float e = maxEdgeForTarget(tris, size_t(target));
         if (e > 0) maxEdge = maxEdge > 0 ? std::min(maxEdge, e) : e;
     }
+    Bounds3 inputBounds;
+    for (const InputTriangle& t : tris)
+        for (const Vec3& p : t.p) inputBounds.extend(p);
     if (options.maxEdgeFraction > 0 && !(options.maxPatchEdge > 0)) {
-        Bounds3 b;
-        for (const InputTriangle& t : tris)
-            for (const Vec3& p : t.p) b.extend(p);
-        const float cap = options.maxEdgeFraction * 2 * b.boundingRadius();
+        const float cap = options.maxEdgeFraction * 2 * inputBounds.boundingRadius();
         if (cap > 0) maxEdge = maxEdge > 0 ? std::min(maxEdge, cap) : cap;
     }
     // Guard against a typo such as --max-edge 0.0001 exhausting memory.
@@ -67,15 +67,11 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
     if (options.memoryCheck) {
         SceneSize size;
         size.patches = count;
-        Bounds3 b;
         std::vector<Vec3> areaNormals;
         areaNormals.reserve(tris.size());
-        for (const InputTriangle& t : tris) {
-            areaNormals.push_back(cross(t.p[1] - t.p[0], t.p[2] - t.p[0]) * 0.5f);
-            for (const Vec3& p : t.p) b.extend(p);
-        }
+        for (const InputTriangle& t : tris) areaNormals.push_back(cross(t.p[1] - t.p[0], t.p[2] - t.p[0]) * 0.5f);
         size.maxProjectedArea = maxProjectedArea(areaNormals);
-        size.radius = double(b.boundingRadius());
+        size.radius = double(inputBounds.boundingRadius());
         const CameraDesc cam = desc.camera.value_or(CameraDesc{});
         size.width = options.width > 0 ? options.width : cam.width;
         size.height = options.height > 0 ? options.height : cam.height;
