@@ -14,6 +14,7 @@
 //   [0x17e3b0000, +2^24)          the item buffer, per image row
 //   [0x2d1 · 2^52, +2^52)         the patches' shadow rays: (iteration << 20) + chunk
 //   [0x2e1 · 2^52, +2^52)         the eye's shadow rays: (round << 20) + row task
+//   [0x2f1 · 2^52, +2^52)         the final gather's rays: (round << 20) + row task
 //
 // Across the chains of one run (MPI ranks, `--rank`) the seed differs
 // instead: rankSeed(seed, rank) seeds chain `rank`, and every stream above
@@ -32,6 +33,7 @@ inline constexpr uint64_t kRaster = 0xb0d1e5;
 inline constexpr uint64_t kItemBuffer = 0x17e3b0000ull;
 inline constexpr uint64_t kPatchDirect = 0x2d1ull << 52;
 inline constexpr uint64_t kEyeDirect = 0x2e1ull << 52;
+inline constexpr uint64_t kFinalGather = 0x2f1ull << 52;
 
 /// Light chain c of the light methods.
 constexpr uint64_t lightChain(uint64_t chain) { return chain; }
@@ -45,6 +47,8 @@ constexpr uint64_t itemBufferRow(uint64_t y) { return kItemBuffer + y; }
 constexpr uint64_t patchDirect(uint64_t iteration, uint64_t chunk) { return kPatchDirect + (iteration << 20) + chunk; }
 /// The eye's shadow rays of one round, row task by row task.
 constexpr uint64_t eyeDirect(uint64_t round, uint64_t task) { return kEyeDirect + (round << 20) + task; }
+/// The final gather's rays of one round, row task by row task.
+constexpr uint64_t finalGather(uint64_t round, uint64_t task) { return kFinalGather + (round << 20) + task; }
 
 /// The seed of chain `rank` of a run seeded `seed` (its MPI rank, or
 /// `--rank`). Rank 0 keeps the seed, so a run of one rank is a plain run bit

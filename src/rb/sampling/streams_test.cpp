@@ -35,6 +35,7 @@ TEST(Streams, TheUsesOfOneRunHaveDisjointRanges) {
         {"item buffer", streams::itemBufferRow(0), streams::itemBufferRow((uint64_t(1) << 24) - 1)},
         {"patch direct", streams::patchDirect(0, 0), streams::patchDirect(iterations - 1, perIteration - 1)},
         {"eye direct", streams::eyeDirect(0, 0), streams::eyeDirect(iterations - 1, perIteration - 1)},
+        {"final gather", streams::finalGather(0, 0), streams::finalGather(iterations - 1, perIteration - 1)},
     });
     // A light run: up to 65536 chains (or, with a sequence, one chain drawing
     // from the sequence alone) and the emitter image.

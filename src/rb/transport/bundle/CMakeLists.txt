@@ -13,6 +13,7 @@ rb_module(NAME bundle
     semi_iteration.cpp
     item_buffer.cpp
     eye_gather.cpp
+    final_gather.cpp
     eye_estimate.cpp
     bundle_iteration.cpp
     bundle_integrator.cpp

@@ -48,6 +48,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     : m_scene(scene),
       m_options(options),
       m_weight(transferWeight(options.twoWay)),
+      m_seed(settings.seed),
       m_mapResolution(options.mapResolution > 0 ? options.mapResolution
                                                 : defaultMapResolution(scene.patches().size())),
       m_shadowMaterial(shadowMaterials(scene, options)),
@@ -62,6 +63,9 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
         if (!m_direct->active()) m_direct.reset();  // no emitter small enough: the pure method
     }
     if (options.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(scene);
+    if (options.finalGather && options.scheme == BundleOptions::Scheme::DStep)
+        throw ParameterError("final-gather", "needs normal or semi-iteration: a D-step iteration's I is one bounce "
+                                             "of a walk, not the irradiance");
     if (options.scheme == BundleOptions::Scheme::DStep && options.walkLength < 1)
         throw ParameterError("walk-length", "D-step iteration needs D >= 1, got " + std::to_string(options.walkLength));
     const size_t n = m_geometry.size();
@@ -72,6 +76,10 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     m_bundleSum = ImageSum(pixels);
     if (m_direct) m_directSum = ImageSum(pixels);
     if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSum = ImageSum(pixels);
+    if (options.finalGather) {
+        m_finalGather = std::make_unique<FinalGather>(scene, m_geometry, m_direct.get());
+        m_finalSum = ImageSum(pixels);
+    }
     if (options.gatherEvery < 0)
         throw ParameterError("gather-every", "must be >= 0, got " + std::to_string(options.gatherEvery));
     if (m_options.gatherEvery == 0) m_options.gatherEvery = defaultGatherEvery(pixels, m_mapResolution);
@@ -122,12 +130,19 @@ void BundleIteration::step(bool estimateImage) {
                                         gatherRadius(m_options.gatherRadius, m_gatherSum.count)});
             gather = {&*lineSet, &m_gatherSum.sums, m_gatherSum.count};
         }
+        EyeFinalGatherPass final;
+        if (m_finalGather) {
+            m_indirect.add(m_geometry, m_I, m_d, m_weight, m_options.twoWay);
+            if (m_bundleSum.count % m_options.finalGatherEvery == 0)
+                final = {m_finalGather.get(), &m_indirect, &m_finalSum.sums, m_finalSum.count, m_seed};
+        }
         EyeDirectPass direct;
         if (m_direct && m_bundleSum.count % m_options.eyeDirectEvery == 0)
             direct = {m_direct.get(), m_directSum.count, &m_directSum.sums};
         m_eye.accumulate(m_I, m_d, float(D) * m_weight, m_options.twoWay, m_bundleSum.count, m_bundleSum.sums, direct,
-                         gather);
+                         gather, final);
         if (gather.lines) ++m_gatherSum.count;
+        if (final.gather) ++m_finalSum.count;
         ++m_bundleSum.count;
         if (direct.light) ++m_directSum.count;
         m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -162,17 +177,31 @@ Film BundleIteration::image() const {
     // The correction enters with weight N/(N + n0) (BundleOptions::gatherShrink).
     const double n0 = double(m_options.gatherShrink);
     const auto average = [](const ImageSum& s, double weight) { return s.count > 0 ? weight / double(s.count) : 0.0; };
+    // The final gather enters with weight α = N/(N + n0), the bundle estimate
+    // (with its correction) with 1 - α (BundleOptions::finalGatherShrink).
+    const double alpha = m_finalSum.count > 0 ? double(n) / (double(n) + double(m_options.finalGatherShrink)) : 0.0;
     return weightedImage(m_eye.width(), m_eye.height(),
-                         {{&m_bundleSum, 1.0 / double(n)},
+                         {{&m_bundleSum, (1.0 - alpha) / double(n)},
                           {&m_directSum, average(m_directSum, 1.0)},
-                          {&m_gatherSum, average(m_gatherSum, double(n) / (double(n) + n0))}});
+                          {&m_gatherSum, average(m_gatherSum, (1.0 - alpha) * double(n) / (double(n) + n0))},
+                          {&m_finalSum, average(m_finalSum, alpha)}});
 }
 
 std::vector<const ImageSum*> BundleIteration::imageSums() const {
     std::vector<const ImageSum*> parts{&m_bundleSum};
     if (!m_directSum.empty()) parts.push_back(&m_directSum);
     if (!m_gatherSum.empty()) parts.push_back(&m_gatherSum);
+    if (!m_finalSum.empty()) parts.push_back(&m_finalSum);
     return parts;
+}
+
+std::vector<double> BundleIteration::limitWeights() const {
+    const double replaced = m_finalSum.empty() ? 1.0 : 0.0;
+    std::vector<double> w{replaced};
+    if (!m_directSum.empty()) w.push_back(1.0);
+    if (!m_gatherSum.empty()) w.push_back(replaced);
+    if (!m_finalSum.empty()) w.push_back(1.0);
+    return w;
 }
 
 double BundleIteration::bytesPerPatch() const {

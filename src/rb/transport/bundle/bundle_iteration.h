@@ -41,10 +41,14 @@ public:
     int64_t estimates() const { return m_bundleSum.count; }
     /// The additive parts of the image, each the sum of the estimates that
     /// included it with their count: the bundle estimate with emission, then,
-    /// where present, the eye's direct light and the per-point gather's
-    /// correction. The image is the sum of their averages (the correction's
-    /// scaled, image()).
+    /// where present, the eye's direct light, the per-point gather's
+    /// correction and the final gather. The image is the sum of their averages
+    /// (the correction's and the final gather's weighted, image()).
     std::vector<const ImageSum*> imageSums() const;
+    /// The weight of each of imageSums()' averages in the limit of many
+    /// estimates: 1 for every part, except that with the final gather its part
+    /// takes the place of the bundle estimate and its correction (weight 0).
+    std::vector<double> limitWeights() const;
     int imageWidth() const { return m_eye.width(); }
     int imageHeight() const { return m_eye.height(); }
     int64_t iterations() const { return m_iterations; }
@@ -69,7 +73,9 @@ public:
     size_t engineScratchBytes() const { return m_engine->scratchBytes(); }
     size_t imageBytes() const {
         return m_eye.bytes() +
-               (m_bundleSum.sums.capacity() + m_directSum.sums.capacity() + m_gatherSum.sums.capacity()) * sizeof(double);
+               (m_bundleSum.sums.capacity() + m_directSum.sums.capacity() + m_gatherSum.sums.capacity() +
+                m_finalSum.sums.capacity()) *
+                   sizeof(double);
     }
 
 private:
@@ -79,6 +85,7 @@ private:
     const Scene& m_scene;
     BundleOptions m_options;
     float m_weight;
+    uint64_t m_seed;
     int m_mapResolution;
     std::vector<uint8_t> m_shadowMaterial;  ///< shadowMaterials(): before m_geometry, which uses it
     PatchGeometry m_geometry;
@@ -89,6 +96,8 @@ private:
     std::unique_ptr<DirectLight> m_direct;  ///< null unless some emitter is served by shadow rays
     PatchRadiance m_D;                      ///< D_i(±d) of the current pair
     DirectAverage m_directAverage;          ///< BundleOptions::averageDirect
+    IndirectAverage m_indirect;             ///< BundleOptions::finalGather: Ē per patch side
+    std::unique_ptr<FinalGather> m_finalGather;
     SideRadiance m_average;                 ///< Scheme::Semi: the running average L_n, per side
 
     Vec3 m_d;
@@ -97,6 +106,7 @@ private:
     ImageSum m_bundleSum;  ///< the bundle estimate (with emission) of every pixel; count = estimates
     ImageSum m_directSum;  ///< the eye's shadow-ray direct light, its own count
     ImageSum m_gatherSum;  ///< the per-point gather's corrections, their own count
+    ImageSum m_finalSum;   ///< the final gather's estimates, their own count
     int64_t m_iterations = 0;
     PhaseTimes m_times;
 };

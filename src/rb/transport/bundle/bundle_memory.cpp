@@ -35,13 +35,15 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     m.add("scene (" + times(patches, "patches", kSceneBytesPerPatch) + ")", patches * kSceneBytesPerPatch);
     double perPatch = kBundleBytesPerPatch;
     if (options.scheme == BundleOptions::Scheme::Semi) perPatch += 24;  // the running average L_n
+    if (options.finalGather) perPatch += 24;                              // IndirectAverage
     m.add("patch state (" + times(patches, "patches", perPatch) + ")", patches * perPatch);
 
     const double pixels = double(size.width) * double(size.height);
     const double samples = double(options.eyeSamplesPerPixel);
     m.add("item buffer (" + times(pixels * samples, "samples", sizeof(ItemSample)) + ")",
           pixels * samples * double(sizeof(ItemSample)));
-    m.add("image (" + times(pixels, "pixels", kBytesPerPixel) + ")", pixels * kBytesPerPixel);
+    const double perPixel = kBytesPerPixel + (options.finalGather ? 24 : 0);  // the final gather's sums
+    m.add("image (" + times(pixels, "pixels", perPixel) + ")", pixels * perPixel);
 
     const double n = options.mapResolution > 0 ? options.mapResolution : defaultMapResolution(size.patches);
     if (options.engine == BundleOptions::Engine::Exact) {

@@ -48,9 +48,9 @@ struct BatchMeans {
 inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int length) {
     for (int i = 0; i < burnIn; ++i) it.step(false);
     BatchMeans out;
-    // Each part of the image (bundle, eye direct, gather correction) is
-    // averaged over the batch's estimates of that part; the gather correction
-    // enters with weight 1, its limit (BundleIteration::image()).
+    // Each part of the image (bundle, eye direct, gather correction, final
+    // gather) is averaged over the batch's estimates of that part, with its
+    // weight in the limit (BundleIteration::limitWeights()).
     // A batch's own sums are the accumulators' growth over it.
     std::vector<ImageSum> previous;
     for (const ImageSum* part : it.imageSums()) previous.push_back(*part);
@@ -65,7 +65,9 @@ inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int l
             batch[k].count -= previous[k].count;
             previous[k] = *parts[k];
         }
-        for (const ImageSum& s : batch) weighted.push_back({&s, s.count > 0 ? 1.0 / double(s.count) : 0.0});
+        const std::vector<double> limit = it.limitWeights();
+        for (size_t k = 0; k < batch.size(); ++k)
+            weighted.push_back({&batch[k], batch[k].count > 0 ? limit[k] / double(batch[k].count) : 0.0});
         out.batches.push_back(weightedImage(it.imageWidth(), it.imageHeight(), weighted));
     }
     return out;

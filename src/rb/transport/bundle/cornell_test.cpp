@@ -45,6 +45,7 @@ struct CompareCase {
     BundleOptions::Direct direct = BundleOptions::Direct::Bundle;
     int bundleIterations = kBundleIterations;
     int eyeSamples = kEyeSamples;
+    bool finalGather = false;  ///< the final gather alone (final_gather.h)
 };
 
 /// Returns the relative L1 and the largest |relative wall-mean difference|.
@@ -63,6 +64,8 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
         BundleOptions options;
         options.eyeSamplesPerPixel = cc.eyeSamples;
         options.direct = cc.direct;
+        options.finalGather = cc.finalGather;
+        options.finalGatherShrink = 0;
         auto b = makeBundleIntegrator(*scene, settings, options);
         for (int i = 0; i < bundleIterations + kBurnIn; ++i) b->iterate(i);
         bundle.push_back(b->image());
@@ -78,7 +81,8 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
     auto t2 = std::chrono::steady_clock::now();
     Film b = test::average(bundle, 0, kChains), p = test::average(path, 0, kChains);
     if (const char* dir = std::getenv("RB_TEST_OUTPUT")) {
-        std::string tag = cc.direct == BundleOptions::Direct::Shadow ? "-shadow" : "";
+        std::string tag = std::string(cc.direct == BundleOptions::Direct::Shadow ? "-shadow" : "") +
+                          (cc.finalGather ? "-final" : "");
         writeExr(std::string(dir) + "/" + sceneName + "-bundle" + tag + ".exr", b);
         writeExr(std::string(dir) + "/" + sceneName + "-path.exr", p);
     }
@@ -92,8 +96,9 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
     double noiseP = compareImages(test::average(path, 0, half), test::average(path, half, kChains)).relativeL1;
     double l1 = compareImages(b, p).relativeL1;
     double l1Bound = 0.5 * noiseB + 0.5 * noiseP;
-    std::printf("%s direct=%s: %zu patches; bundle %d×%d iterations (%.1f s), path %d×%d spp (%.1f s)\n",
+    std::printf("%s direct=%s%s: %zu patches; bundle %d×%d iterations (%.1f s), path %d×%d spp (%.1f s)\n",
                 sceneName.c_str(), cc.direct == BundleOptions::Direct::Shadow ? "shadow" : "bundle",
+                cc.finalGather ? " final-gather" : "",
                 scene->patches().size(), kChains, bundleIterations, std::chrono::duration<double>(t1 - t0).count(),
                 kChains, kPathSpp, std::chrono::duration<double>(t2 - t1).count());
     std::printf("  relative L1 %.4f (noise-only expectation ≤ %.4f: bundle %.4f, path %.4f)\n", l1, l1Bound,
@@ -146,6 +151,24 @@ TEST(CornellSlow, ShadowDirectMatchesPathTracerOnGlossyBox) {
     auto [l1, wall] = compareWithPathTracer("cornell-glossy", {BundleOptions::Direct::Shadow, kShadowIterations});
     EXPECT_LE(l1, 0.05);
     std::printf("  worst wall %.2f%% (fixed 2%% target not asserted here)\n", 100 * wall);
+}
+
+// The final gather (final_gather.h) with its image alone: the same criteria
+// and fixed targets as the default. On the glossy box its rays from the floor
+// and the gold block go on past the non-diffuse vertices by BSDF sampling, so
+// this also checks that continuation against the path tracer.
+TEST(CornellSlow, FinalGatherMatchesPathTracerOnTessellatedBox) {
+    auto [l1, wall] = compareWithPathTracer("cornell", {BundleOptions::Direct::Shadow, kShadowIterations,
+                                                        kEyeSamples, true});
+    EXPECT_LE(l1, 0.05);
+    EXPECT_LE(wall, 0.02);
+}
+
+TEST(CornellSlow, FinalGatherMatchesPathTracerOnGlossyBox) {
+    auto [l1, wall] = compareWithPathTracer("cornell-glossy", {BundleOptions::Direct::Shadow, kShadowIterations,
+                                                               kEyeSamples, true});
+    EXPECT_LE(l1, 0.05);
+    EXPECT_LE(wall, 0.02);
 }
 
 }  // namespace

@@ -33,11 +33,14 @@ TEST(Determinism, SameSeedGivesBitIdenticalImagesForAnyThreadCount) {
     auto scene = loadScene("cornell-glossy", lo);
     for (auto engine : {BundleOptions::Engine::Exact, BundleOptions::Engine::Painter})
         for (auto eye : {BundleOptions::EyeEstimate::Phong, BundleOptions::EyeEstimate::PerPatch})
-        for (auto direct : {BundleOptions::Direct::Shadow, BundleOptions::Direct::Bundle}) {
+        for (auto direct : {BundleOptions::Direct::Shadow, BundleOptions::Direct::Bundle})
+        for (bool finalGather : {false, true}) {
+            if (finalGather && eye == BundleOptions::EyeEstimate::PerPatch) continue;
             BundleOptions o;
             o.engine = engine;
             o.eye = eye;
             o.direct = direct;
+            o.finalGather = finalGather;
             Film one = render(*scene, o, 5, 1, 12);
             Film two = render(*scene, o, 5, 2, 12);
             Film again = render(*scene, o, 5, 2, 12);

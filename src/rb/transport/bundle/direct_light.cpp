@@ -15,15 +15,6 @@
 namespace rb {
 
 namespace {
-
-
-/// Light-leak guard as in the path tracer: a direction counts only if it lies on
-/// the same side of the surface for the shading and the geometric normal.
-bool sidesAgree(Vec3 wWorld, Vec3 ng, float cosShading) { return dot(wWorld, ng) * cosShading > 0; }
-
-}  // namespace
-
-namespace {
 uint64_t splitMix64(uint64_t x) {
     x += 0x9e3779b97f4a7c15ull;
     x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;

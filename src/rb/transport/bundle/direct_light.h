@@ -27,6 +27,10 @@
 
 namespace rb {
 
+/// Light-leak guard as in the path tracer: a direction counts only if it lies on
+/// the same side of the surface for the shading and the geometric normal.
+inline bool sidesAgree(Vec3 wWorld, Vec3 ng, float cosShading) { return dot(wWorld, ng) * cosShading > 0; }
+
 /// The light-sample point of the `visit`-th evaluation of one item-buffer
 /// sample: point `visit` of the R3 rank-1 sequence (Roberts' generalised golden
 /// ratio), Cranley–Patterson rotated by an offset hashed from (seed, key). Each

@@ -19,6 +19,12 @@ constexpr int kRowsPerTask = 4;
 /// the same object and material and their normals differ by less than ~45°, so
 /// that smoothing does not blur across creases (box corners) or materials.
 constexpr float kSmoothCos = 0.7f;
+
+void addPixel(std::vector<double>& sums, size_t p, Rgb v) {
+    sums[3 * p] += double(v.r);
+    sums[3 * p + 1] += double(v.g);
+    sums[3 * p + 2] += double(v.b);
+}
 }  // namespace
 
 EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const EyeSampling& sampling,
@@ -128,7 +134,8 @@ void EyeEstimator::buildCornerNeighbours() {
 }
 
 void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
-                              std::vector<double>& sums, const EyeDirectPass& direct, const EyeGatherPass& gather) {
+                              std::vector<double>& sums, const EyeDirectPass& direct, const EyeGatherPass& gather,
+                              const EyeFinalGatherPass& final) {
     const bool perPatch = m_perPatch;
     if (perPatch) computePatchEye(incoming, d, weight, twoWay);
     const int W = m_items.width, H = m_items.height, S = m_items.samplesPerPixel;
@@ -136,31 +143,42 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
     const int first = int((round * int64_t(k)) % S);
     const int directFirst = int((direct.round * int64_t(k)) % S);
     const int gatherFirst = int((gather.round * int64_t(k)) % S);
+    const int finalFirst = int((final.round * int64_t(k)) % S);
     const float invK = 1.0f / float(k);
     std::vector<double>& directSums = direct.sums ? *direct.sums : sums;
     RB_CHECK(sums.size() == 3 * m_items.pixels() && directSums.size() == sums.size());
     const DirectLight* light = direct.light;
     const GatherLines* lines = gather.lines;
     RB_CHECK(!lines || (gather.sums && gather.sums->size() == sums.size()));
+    const FinalGather* finalGather = final.gather;
+    RB_CHECK(!finalGather || (final.cache && final.sums && final.sums->size() == sums.size()));
+    // Pass `round`'s j-th sample of pixel p: which item-buffer sample, its key,
+    // and how many times that sample was visited before.
+    struct SampleVisit {
+        int sample;
+        uint64_t key;
+        int64_t count;
+    };
+    const auto visit = [&](int firstSample, int64_t pass, int j, size_t pixel) {
+        const int i = (firstSample + j) % S;
+        return SampleVisit{i, uint64_t(i) * m_items.pixels() + pixel, (pass * int64_t(k) + j) / S};
+    };
     tbb::parallel_for(tbb::blocked_range<int>(0, (H + kRowsPerTask - 1) / kRowsPerTask, 1),
                       [&](const tbb::blocked_range<int>& r) {
         for (int task = r.begin(); task != r.end(); ++task) {
             int y0 = task * kRowsPerTask, y1 = std::min(H, y0 + kRowsPerTask);
             Rng rng(light ? light->seed() : 0, streams::eyeDirect(uint64_t(direct.round), uint64_t(task)));
+            Rng finalRng(final.seed, streams::finalGather(uint64_t(final.round), uint64_t(task)));
             for (size_t p = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W); p < end; ++p) {
                 if (light) {
                     Rgb Pd;
                     for (int j = 0; j < k; ++j) {
-                        // Sample index i of this pixel is visited for the v-th time.
-                        const int i = (directFirst + j) % S;
-                        const int64_t flat = direct.round * int64_t(k) + j;
-                        const uint64_t key = uint64_t(i) * m_items.pixels() + p;
-                        Pd += light->eyeDirect(m_items.at(i, p), eyeLightPoint(light->seed(), key, flat / S), rng);
+                        const SampleVisit v = visit(directFirst, direct.round, j, p);
+                        Pd += light->eyeDirect(m_items.at(v.sample, p), eyeLightPoint(light->seed(), v.key, v.count),
+                                               rng);
                     }
                     Pd *= invK;
-                    directSums[3 * p] += double(Pd.r);
-                    directSums[3 * p + 1] += double(Pd.g);
-                    directSums[3 * p + 2] += double(Pd.b);
+                    addPixel(directSums, p, Pd);
                 }
                 Rgb P, C;
                 for (int j = 0; j < k; ++j) {
@@ -187,16 +205,25 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                         C += phong(s, at.minus, at.plus, d, weight, twoWay) -
                              phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);
                 }
+                if (finalGather) {
+                    // The ray from x takes point `visit` of the sample's own
+                    // rotated R3 sequence, as the eye's light points do: over
+                    // its visits the sample's rays cover the hemisphere evenly,
+                    // and the per-pixel noise falls faster than with random rays.
+                    Rgb F;
+                    for (int j = 0; j < k; ++j) {
+                        const SampleVisit v = visit(finalFirst, final.round, j, p);
+                        const Vec3 u = eyeLightPoint(final.seed ^ streams::kFinalGather, v.key, v.count);
+                        F += finalGather->estimate(m_items.at(v.sample, p), *final.cache, u, finalRng);
+                    }
+                    F *= invK;
+                    addPixel(*final.sums, p, F);
+                }
                 if (lines) {
                     C *= invK;
-                    std::vector<double>& cs = *gather.sums;
-                    cs[3 * p] += double(C.r);
-                    cs[3 * p + 1] += double(C.g);
-                    cs[3 * p + 2] += double(C.b);
+                    addPixel(*gather.sums, p, C);
                 }
-                sums[3 * p] += double(P.r);
-                sums[3 * p + 1] += double(P.g);
-                sums[3 * p + 2] += double(P.b);
+                addPixel(sums, p, P);
             }
         }
     }, tbb::simple_partitioner());

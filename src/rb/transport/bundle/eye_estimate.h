@@ -9,6 +9,7 @@
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/eye_gather.h"
+#include "rb/transport/bundle/final_gather.h"
 #include "rb/transport/bundle/item_buffer.h"
 #include "rb/transport/bundle/patch_state.h"
 
@@ -38,6 +39,17 @@ struct EyeGatherPass {
     int64_t round = 0;                    ///< gather passes made before this one (its item-buffer samples)
 };
 
+/// One pass of the final gather (final_gather.h): the estimate of every
+/// pixel from its own ray, added to its own sums. Its samples rotate through
+/// the item buffer by its own count, RNG per (seed, round, row task).
+struct EyeFinalGatherPass {
+    const FinalGather* gather = nullptr;  ///< nullptr: no final gather in this call
+    const IndirectAverage* cache = nullptr;
+    std::vector<double>* sums = nullptr;
+    int64_t round = 0;
+    uint64_t seed = 0;
+};
+
 /// What the image estimate takes of BundleOptions: the estimate and its
 /// item-buffer samples (BundleOptions::eye, eyeSamplesPerPixel,
 /// eyeSamplesPerIteration).
@@ -59,9 +71,11 @@ public:
     /// sums, the correction for the incoming radiance at each visible point
     /// (EyeGatherPass). A direct pass adds, to its own sums, the shadow-ray
     /// direct light at each visible point (one shadow ray, two on non-diffuse
-    /// BSDFs).
+    /// BSDFs). A final-gather pass adds, to its own sums, the final gather's
+    /// estimate of every pixel (EyeFinalGatherPass).
     void accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
-                    std::vector<double>& sums, const EyeDirectPass& direct = {}, const EyeGatherPass& gather = {});
+                    std::vector<double>& sums, const EyeDirectPass& direct = {}, const EyeGatherPass& gather = {},
+                    const EyeFinalGatherPass& final = {});
 
     int width() const { return m_items.width; }
     int height() const { return m_items.height; }

@@ -24,6 +24,8 @@ struct FurnaceCase {
     /// Direct::Shadow with fraction 1 sends every emitter to the shadow rays.
     BundleOptions::Direct direct = BundleOptions::Direct::Bundle;
     float shadowAreaFraction = 0.2f;
+    /// The final gather alone (weight 1 from the start).
+    bool finalGather = false;
 };
 
 std::string caseName(const FurnaceCase& c) {
@@ -31,7 +33,8 @@ std::string caseName(const FurnaceCase& c) {
            (c.twoWay ? " two-way" : " one-way") + " rho=" + std::to_string(c.albedo) +
            (c.eye == BundleOptions::EyeEstimate::Phong ? " phong" : " per-patch") + " spi=" +
            std::to_string(c.eyeSamplesPerIteration) +
-           (c.direct == BundleOptions::Direct::Shadow ? " direct=shadow" : " direct=bundle");
+           (c.direct == BundleOptions::Direct::Shadow ? " direct=shadow" : " direct=bundle") +
+           (c.finalGather ? " final-gather" : "");
 }
 
 void checkFurnace(const FurnaceCase& c) {
@@ -48,6 +51,8 @@ void checkFurnace(const FurnaceCase& c) {
     options.eyeSamplesPerIteration = c.eyeSamplesPerIteration;
     options.direct = c.direct;
     options.shadowAreaFraction = c.shadowAreaFraction;
+    options.finalGather = c.finalGather;
+    options.finalGatherShrink = 0;
     BundleIteration it(*scene, settings, options);
     // Every patch emits (area fraction 1): shadow rays only when forced.
     EXPECT_EQ(it.directLight() != nullptr,
@@ -107,6 +112,19 @@ TEST(Furnace, ShadowRayDirectLightMatchesLeOverOneMinusRho) {
     checkFurnace({0.5f, 0.5f, exact, true, BundleOptions::EyeEstimate::PerPatch, 1, shadow, 1.0f});
     // Default fraction: the furnace's emitter is large, so the bundles keep it.
     checkFurnace({0.5f, 0.5f, exact, true, BundleOptions::EyeEstimate::Phong, 1, shadow, 0.2f});
+}
+
+// The final gather reads Le at the first hit, the emitters' direct light there
+// (by a shadow ray) and the bundles' averaged irradiance.
+// Counting the hit's direct light twice would give Le(1 + ρ + ρ/(1-ρ)) ≈ 2.5 Le
+// at ρ = 0.5 instead of 2 Le; leaving the cache out, Le(1 + ρ).
+TEST(Furnace, FinalGatherMatchesLeOverOneMinusRho) {
+    const auto shadow = BundleOptions::Direct::Shadow, bundle = BundleOptions::Direct::Bundle;
+    const auto exact = BundleOptions::Engine::Exact;
+    const auto phong = BundleOptions::EyeEstimate::Phong;
+    checkFurnace({0.5f, 0.5f, exact, true, phong, 1, bundle, 0.2f, true});
+    checkFurnace({0.5f, 0.5f, exact, true, phong, 1, shadow, 1.0f, true});
+    checkFurnace({0.8f, 0.2f, exact, true, phong, 1, shadow, 1.0f, true});
 }
 
 TEST(BundleMaterial, DiffuseShortcutMatchesLambertEval) {

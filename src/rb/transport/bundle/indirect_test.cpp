@@ -41,7 +41,7 @@ constexpr int kPathSpp = 1024;          ///< per chain
 /// block exceeds 5 with probability ≈ 2·10⁻⁵, about 0.2% over the 64 blocks.
 constexpr double kSigmas = 5.0;
 
-TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect) {
+void checkEveryBlock(const BundleOptions& options) {
     LoadOptions lo;
     lo.width = lo.height = kSize;
     prepareBundleScene(lo);
@@ -52,11 +52,6 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
     lo.targetPatches = 600;
     auto scene = loadScene("scenes/indirect.json", lo);
 
-    // The per-point gather at full weight from the first estimate: the
-    // default's weight N/(N + gatherShrink) keeps a share of the patch
-    // average for the first thousands of estimates.
-    BundleOptions options;
-    options.gatherShrink = 0;
     std::vector<Film> bundle, path;
     for (int c = 0; c < kChains; ++c)
         bundle.push_back(test::runChain(*scene, options, uint64_t(300 + c), kBurnIn, kBundleEstimates));
@@ -109,6 +104,28 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
                 worst, resolution.size(), 100 * median, 100 * resolution.front(), 100 * resolution.back());
     // The test has teeth only if its noise is small against the light it checks.
     EXPECT_LE(median, 0.2);
+}
+
+TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect) {
+    // The per-point gather at full weight from the first estimate: the
+    // default's weight N/(N + gatherShrink) keeps a share of the patch
+    // average for the first thousands of estimates.
+    BundleOptions options;
+    options.gatherShrink = 0;
+    checkEveryBlock(options);
+}
+
+// The final gather alone (weight 1 from the first estimate): its rays from the
+// floor land on the reflector's underside, take its direct light by a shadow
+// ray there and its averaged irradiance from the bundles, so only light
+// bounced twice is patch-averaged. Measured: worst block 3.1 σ; with the
+// reflector's patch-averaged direct light instead of the shadow ray (an
+// option not kept) the blocks below it were +2.1% and +2.9% (4.4 and 5.7 σ).
+TEST(IndirectSlow, TheFinalGatherMatchesThePathTracerInEveryBlock) {
+    BundleOptions options;
+    options.finalGather = true;
+    options.finalGatherShrink = 0;
+    checkEveryBlock(options);
 }
 
 }  // namespace

@@ -1,0 +1,73 @@
+#pragma once
+// Final gather: the image's reflected light at each visible point x from one
+// BSDF-sampled ray per pixel and pass, into the radiance the bundles have
+// converged to, instead of from this iteration's one global direction.
+//
+// The bundle estimate reads I(±d) for one d per iteration, the same d for every
+// pixel, so its noise moves whole regions together and falls slowly, and what
+// it reads is constant over each sender patch. The classic remedy of radiosity
+// (a "final gather") is to look from x itself: a ray leaves x along a direction
+// ω drawn from x's BSDF and hits y; the light y sends back toward x is
+//   Le_B(y) + (T Le_S)(y → x) + f_y · Ē_y,
+// with (T Le_S)(y → x) by a shadow ray at the exact point y (direct_light.h)
+// and Ē_y the irradiance the bundles carried to y's patch and side, averaged
+// over all iterations so far (IndirectAverage). Only light that has bounced
+// twice or more is read from patch averages. (Reading y's direct light from
+// the patches' averaged shadow rays, DirectAverage, instead saves 30% of the
+// time, but on a coarse reflector lit from close by it left the floor below
+// 2-3% too bright: indirect_test.cpp.) Where y is not diffuse, its reflection depends on the
+// direction, which no per-patch average keeps, so the ray goes on by BSDF
+// sampling to the next vertex, as a path tracer would, until it reaches a
+// diffuse one (or leaves the scene, or Russian roulette ends it).
+//
+// Each pixel's rays are independent, so this estimate's noise is per pixel
+// and falls as 1/√n; its only bias is the patch average of the twice-bounced
+// light, and that of Ē's start-up transient (SK98 §2.1), which fades as 1/n.
+// The image blends it with the bundle estimate (bundle_iteration.h).
+
+#include "rb/core/rgb.h"
+#include "rb/sampling/rng.h"
+#include "rb/transport/bundle/direct_light.h"
+#include "rb/transport/bundle/item_buffer.h"
+#include "rb/transport/bundle/patch_state.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace rb {
+
+/// Running sums of w·Σ I_i(ωi) over the iterations, per side (geometric
+/// normal) of each diffuse patch: the irradiance the bundles carry to it
+/// (everything but the shadow emitters' direct light), estimated once per
+/// iteration. f·Ē is then the patch's reflected radiance toward any direction
+/// on that side.
+struct IndirectAverage {
+    std::vector<Rgb> front, back;
+    int64_t count = 0;
+    /// Adds this iteration's I(±d) (d the current direction, w the transfer weight).
+    void add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay);
+    /// Ē on the side of patch i that `toward` points out of (black before the first add).
+    Rgb mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const;
+};
+
+class FinalGather {
+public:
+    /// `direct`: the shadow-ray direct light, or nullptr when every emitter is
+    /// left to the bundles (then nothing is served by shadow rays).
+    FinalGather(const Scene& scene, const PatchGeometry& geometry, const DirectLight* direct);
+
+    /// Le(x) toward the eye plus the light reflected at x toward the eye, less
+    /// the shadow emitters' direct light at x (the eye's direct pass adds that):
+    /// the quantity the bundle estimate P(x) estimates. One BSDF-sampled ray
+    /// from x, and one shadow ray at each vertex it reaches. uFirst: the
+    /// lobe choice and direction of the ray from x (uniform on [0,1)³);
+    /// rng: everything after.
+    Rgb estimate(const ItemSample& s, const IndirectAverage& cache, Vec3 uFirst, Rng& rng) const;
+
+private:
+    const Scene& m_scene;
+    const PatchGeometry& m_geometry;
+    const DirectLight* m_direct;
+};
+
+}  // namespace rb
