@@ -18,12 +18,16 @@ trap 'rm -rf "$tmp"' EXIT
 
 declare -A configs=(
   ["bundle (default)"]=""
-  ["bundle (defaults before issue 11)"]="--gather patch --sequence pcg --average-direct off --eye-direct-every 1 --split-contacts off --max-edge-fraction 0"
+  ["bundle, no final gather"]="--final-gather off"
+  ["bundle, final gather from the start"]="--final-gather on --final-gather-from 0 --final-gather-shrink 100"
+  ["bundle (defaults before issue 11)"]="--gather patch --sequence pcg --average-direct off --eye-direct-every 1 --split-contacts off --max-edge-fraction 0 --final-gather off"
   ["bundle pure (--direct bundle)"]="--direct bundle"
   ["path tracer"]="--method path"
 )
+# RB_LABELS: a |-separated subset of the labels above (default: all).
+IFS='|' read -r -a labels <<< "${RB_LABELS:-bundle (default)|bundle, no final gather|bundle, final gather from the start|bundle (defaults before issue 11)|bundle pure (--direct bundle)|path tracer}"
 echo "method,time_budget_s,wall_s,rel_l1" > "$tmp/out.csv"
-for label in "bundle (default)" "bundle (defaults before issue 11)" "bundle pure (--direct bundle)" "path tracer"; do
+for label in "${labels[@]}"; do
   for t in "${times[@]}"; do
     start=$(date +%s%N)
     # shellcheck disable=SC2086

@@ -58,15 +58,19 @@ struct BundleOptions {
     /// (docs/data/direct_light.csv); 16, one per iteration, cost the same per
     /// iteration and lower that floor.
     int eyeSamplesPerPixel = 16;
-    /// Final gather (final_gather.h): every k-th estimate, one ray per pixel
-    /// from its visible point into the bundles' averaged irradiance, with the
-    /// shadow emitters' light by a shadow ray where it lands. Its image enters
-    /// with weight N/(N + n0) after N estimates, the bundle estimate's with the
-    /// rest, so the image tends to the final gather's, whose noise is per pixel
-    /// and whose bias is only the patch average of light bounced twice.
-    bool finalGather = false;
+    /// Final gather (final_gather.h): from estimate `finalGatherFrom` on, in
+    /// every k-th estimate, one ray per pixel from its visible point into the
+    /// bundles' averaged irradiance, with the shadow emitters' light by a
+    /// shadow ray where it lands. Its image enters with weight F/(F + n0)
+    /// after F passes, the bundle estimate's with the rest, so the image tends
+    /// to the final gather's, whose noise is per pixel and whose bias is only
+    /// the patch average of light bounced twice. A pass costs about three
+    /// iterations, and for the first thousand estimates the bundle estimate
+    /// alone gives the lower error per second (docs/experiments.md).
+    bool finalGather = true;
+    int finalGatherFrom = 1000;
     int finalGatherEvery = 1;
-    float finalGatherShrink = 100;
+    float finalGatherShrink = 300;
     /// How many of them one iteration evaluates, rotating through the rest in
     /// later iterations (0 = all every iteration). The average over iterations
     /// still weights every sample equally once the iterations are a multiple of
@@ -137,10 +141,12 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         switchOption<O>("final-gather", &O::finalGather,
                         "one ray per pixel from its visible point into the bundles' averaged light (on), or the "
                         "bundle estimate alone (off)"),
+        numberOption<O>("final-gather-from", &O::finalGatherFrom, 0, 1000000000,
+                        "final gather: from the N-th estimated iteration on"),
         numberOption<O>("final-gather-every", &O::finalGatherEvery, 1, 1000000,
                         "final gather: in every K-th iteration only"),
         numberOption<O>("final-gather-shrink", &O::finalGatherShrink, 0, 1e9,
-                        "final gather: its image enters with weight N/(N+n0) after N iterations (0: weight 1)"),
+                        "final gather: its image enters with weight F/(F+n0) after F passes (0: weight 1)"),
         choiceOption<O>("direct", &O::direct, {{"shadow", O::Direct::Shadow}, {"bundle", O::Direct::Bundle}},
                         "direct light by shadow rays (shadow) or by the bundles alone (bundle, the paper's pure "
                         "method)"),

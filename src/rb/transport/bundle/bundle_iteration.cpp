@@ -63,9 +63,6 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
         if (!m_direct->active()) m_direct.reset();  // no emitter small enough: the pure method
     }
     if (options.scheme == BundleOptions::Scheme::Semi) requireDiffuseForSemi(scene);
-    if (options.finalGather && options.scheme == BundleOptions::Scheme::DStep)
-        throw ParameterError("final-gather", "needs normal or semi-iteration: a D-step iteration's I is one bounce "
-                                             "of a walk, not the irradiance");
     if (options.scheme == BundleOptions::Scheme::DStep && options.walkLength < 1)
         throw ParameterError("walk-length", "D-step iteration needs D >= 1, got " + std::to_string(options.walkLength));
     const size_t n = m_geometry.size();
@@ -132,8 +129,11 @@ void BundleIteration::step(bool estimateImage) {
         }
         EyeFinalGatherPass final;
         if (m_finalGather) {
-            m_indirect.add(m_geometry, m_I, m_d, m_weight, m_options.twoWay);
-            if (m_bundleSum.count % m_options.finalGatherEvery == 0)
+            // With D-step the eye weighs I by D·w (below); the cache must too.
+            m_indirect.add(m_geometry, m_I, m_d, float(D) * m_weight, m_options.twoWay, int(D));
+            const int64_t since = m_bundleSum.count - m_options.finalGatherFrom;
+            // Not before the cache holds a complete walk (D-step): an empty one reads black.
+            if (since >= 0 && since % m_options.finalGatherEvery == 0 && m_indirect.count > 0)
                 final = {m_finalGather.get(), &m_indirect, &m_finalSum.sums, m_finalSum.count, m_seed};
         }
         EyeDirectPass direct;
@@ -177,9 +177,10 @@ Film BundleIteration::image() const {
     // The correction enters with weight N/(N + n0) (BundleOptions::gatherShrink).
     const double n0 = double(m_options.gatherShrink);
     const auto average = [](const ImageSum& s, double weight) { return s.count > 0 ? weight / double(s.count) : 0.0; };
-    // The final gather enters with weight α = N/(N + n0), the bundle estimate
-    // (with its correction) with 1 - α (BundleOptions::finalGatherShrink).
-    const double alpha = m_finalSum.count > 0 ? double(n) / (double(n) + double(m_options.finalGatherShrink)) : 0.0;
+    // The final gather enters with weight α = F/(F + n0) after F passes, the
+    // bundle estimate (with its correction) with 1 - α (BundleOptions::finalGatherShrink).
+    const double F = double(m_finalSum.count);
+    const double alpha = F > 0 ? F / (F + double(m_options.finalGatherShrink)) : 0.0;
     return weightedImage(m_eye.width(), m_eye.height(),
                          {{&m_bundleSum, (1.0 - alpha) / double(n)},
                           {&m_directSum, average(m_directSum, 1.0)},

@@ -65,6 +65,7 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
         options.eyeSamplesPerPixel = cc.eyeSamples;
         options.direct = cc.direct;
         options.finalGather = cc.finalGather;
+        options.finalGatherFrom = 0;
         options.finalGatherShrink = 0;
         auto b = makeBundleIntegrator(*scene, settings, options);
         for (int i = 0; i < bundleIterations + kBurnIn; ++i) b->iterate(i);

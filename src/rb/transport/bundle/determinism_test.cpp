@@ -41,6 +41,7 @@ TEST(Determinism, SameSeedGivesBitIdenticalImagesForAnyThreadCount) {
             o.eye = eye;
             o.direct = direct;
             o.finalGather = finalGather;
+            o.finalGatherFrom = 0;
             Film one = render(*scene, o, 5, 1, 12);
             Film two = render(*scene, o, 5, 2, 12);
             Film again = render(*scene, o, 5, 2, 12);

@@ -19,11 +19,17 @@ constexpr int kRouletteDepth = 3;
 }  // namespace
 
 void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight,
-                          bool twoWay) {
+                          bool twoWay, int walkLength) {
     const size_t n = geometry.size();
     front.resize(n);
     back.resize(n);
-    ++count;
+    const bool walks = walkLength > 1;
+    if (walks) {
+        walkFront.resize(n);
+        walkBack.resize(n);
+    }
+    std::vector<Rgb>& toFrontSums = walks ? walkFront : front;
+    std::vector<Rgb>& toBackSums = walks ? walkBack : back;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
             if (!geometry.materials[geometry.material[i]].diffuse) continue;
@@ -33,10 +39,22 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
             Rgb toFront = minusOnFront ? incoming.minus[i] : Rgb();
             Rgb toBack = minusOnFront ? Rgb() : incoming.minus[i];
             if (twoWay) (minusOnFront ? toBack : toFront) += incoming.plus[i];
-            front[i] += weight * toFront;
-            back[i] += weight * toBack;
+            toFrontSums[i] += weight * toFront;
+            toBackSums[i] += weight * toBack;
         }
     }, tbb::simple_partitioner());
+    if (!walks) {
+        ++count;
+        return;
+    }
+    if (++walkCount < walkLength) return;
+    for (size_t i = 0; i < n; ++i) {
+        front[i] += walkFront[i];
+        back[i] += walkBack[i];
+        walkFront[i] = walkBack[i] = Rgb();
+    }
+    count += walkCount;
+    walkCount = 0;
 }
 
 Rgb IndirectAverage::mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const {

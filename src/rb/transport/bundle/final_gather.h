@@ -44,10 +44,18 @@ namespace rb {
 struct IndirectAverage {
     std::vector<Rgb> front, back;
     int64_t count = 0;
-    /// Adds this iteration's I(±d) (d the current direction, w the transfer weight).
-    void add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay);
+    /// Adds this iteration's I(±d) (d the current direction, w the transfer
+    /// weight). With walks of D > 1 iterations (D-step), iteration k of a walk
+    /// holds only bounce k + 1, so a mean read in the middle of a walk would
+    /// over-weigh the first bounces: the walk's iterations are held apart and
+    /// enter the mean together when it is complete.
+    void add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay,
+             int walkLength = 1);
     /// Ē on the side of patch i that `toward` points out of (black before the first add).
     Rgb mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const;
+
+    std::vector<Rgb> walkFront, walkBack;  ///< the current walk's iterations (D-step)
+    int64_t walkCount = 0;
 };
 
 class FinalGather {

@@ -52,6 +52,7 @@ void checkFurnace(const FurnaceCase& c) {
     options.direct = c.direct;
     options.shadowAreaFraction = c.shadowAreaFraction;
     options.finalGather = c.finalGather;
+    options.finalGatherFrom = 0;
     options.finalGatherShrink = 0;
     BundleIteration it(*scene, settings, options);
     // Every patch emits (area fraction 1): shadow rays only when forced.

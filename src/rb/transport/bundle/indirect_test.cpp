@@ -112,6 +112,7 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
     // average for the first thousands of estimates.
     BundleOptions options;
     options.gatherShrink = 0;
+    options.finalGather = false;
     checkEveryBlock(options);
 }
 
@@ -124,6 +125,7 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
 TEST(IndirectSlow, TheFinalGatherMatchesThePathTracerInEveryBlock) {
     BundleOptions options;
     options.finalGather = true;
+    options.finalGatherFrom = 0;
     options.finalGatherShrink = 0;
     checkEveryBlock(options);
 }

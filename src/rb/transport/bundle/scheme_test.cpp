@@ -157,6 +157,29 @@ TEST(Schemes, EverySchemeMatchesTheFurnace) {
             }
 }
 
+// The final gather's cache averages the iterations' I as each scheme's eye
+// estimate weighs them (D·w under D-step): the furnace, with the final gather
+// alone. With the cache weighed by w alone under D-step (walks of 5), the
+// answer would be Le(1 + ρ + ρ²/(5(1-ρ))) = 0.80 instead of 1.
+TEST(Schemes, TheFinalGatherMatchesTheFurnaceUnderEveryScheme) {
+    const double rho = 0.5, le = 0.5, L = le / (1 - rho);
+    const int K = 40, M = 80, chains = 12;
+    auto scene = furnace(rho, le);
+    for (Scheme s : {Scheme::Semi, Scheme::DStep})
+        for (bool shadow : {false, true}) {
+            BundleOptions o = withScheme(s, 5);
+            o.direct = shadow ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
+            o.shadowAreaFraction = 1.0f;
+            o.finalGather = true;
+            o.finalGatherFrom = 0;
+            o.finalGatherShrink = 0;
+            test::MeanAndError m = chainsMean(*scene, o, chains, K, M);
+            std::string name = schemeName(s) + (shadow ? " shadow" : "") + " final gather";
+            EXPECT_NEAR(m.mean, L, 5 * m.stdError) << name;
+            EXPECT_LT(5 * m.stdError, L - le * (1 + rho + rho * rho / (5 * (1 - rho)))) << name;
+        }
+}
+
 TEST(Schemes, DStepWithWalkLengthOneIsNormalIteration) {
     auto scene = furnace(0.5, 0.5);
     for (bool shadow : {false, true}) {
