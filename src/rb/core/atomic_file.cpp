@@ -61,15 +61,20 @@ void writeAtomically(const std::string& path, const std::function<void(const std
     one.commit();
 }
 
-void writeTextAtomically(const std::string& path, const std::string& text, AtomicFileSet* together) {
-    const auto write = [&](const std::string& tmp) {
+void writeStreamAtomically(const std::string& path, const std::function<void(std::ostream&)>& write,
+                           AtomicFileSet* together) {
+    const auto toFile = [&](const std::string& tmp) {
         std::ofstream out(tmp, std::ios::binary);
-        out << text;
+        write(out);
         out.close();
         if (!out) throw InputError(FileLoc{path}, std::string("cannot write output: ") + std::strerror(errno));
     };
-    if (together) together->stage(path, write);
-    else writeAtomically(path, write);
+    if (together) together->stage(path, toFile);
+    else writeAtomically(path, toFile);
+}
+
+void writeTextAtomically(const std::string& path, const std::string& text, AtomicFileSet* together) {
+    writeStreamAtomically(path, [&](std::ostream& out) { out << text; }, together);
 }
 
 }  // namespace rb

@@ -5,6 +5,7 @@
 // first, and only then renamed.
 
 #include <functional>
+#include <iosfwd>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +35,12 @@ private:
 
 /// One output on its own: stage, then commit.
 void writeAtomically(const std::string& path, const std::function<void(const std::string& tmpPath)>& write);
+
+/// `write(out)` into a binary stream on a temporary beside `path`, then the
+/// rename; a stream that fails is an InputError naming `path`. Staged into
+/// `together` instead when given.
+void writeStreamAtomically(const std::string& path, const std::function<void(std::ostream& out)>& write,
+                           AtomicFileSet* together = nullptr);
 
 /// `text` to `path` the same way; staged into `together` instead when given.
 void writeTextAtomically(const std::string& path, const std::string& text, AtomicFileSet* together = nullptr);

@@ -1,36 +1,11 @@
 #include "rb/scene/scene_hash.h"
 
+#include "rb/core/fnv1a.h"
 #include "rb/scene/scene.h"
 
 #include <cstdio>
-#include <cstring>
-#include <string_view>
 
 namespace rb {
-
-namespace {
-
-class Fnv1a {
-public:
-    void bytes(const void* data, size_t n) {
-        const auto* p = static_cast<const unsigned char*>(data);
-        for (size_t i = 0; i < n; ++i) m_h = (m_h ^ p[i]) * 0x100000001b3ull;
-    }
-    void text(std::string_view s) {
-        uint64_t n = s.size();
-        bytes(&n, sizeof n);  // the length first, so "ab"+"c" differs from "a"+"bc"
-        bytes(s.data(), s.size());
-    }
-    template <class T> void value(const T& v) { bytes(&v, sizeof v); }
-    void vec(Vec3 v) { value(v.x), value(v.y), value(v.z); }
-    void rgb(Rgb c) { value(c.r), value(c.g), value(c.b); }
-    uint64_t result() const { return m_h; }
-
-private:
-    uint64_t m_h = 0xcbf29ce484222325ull;
-};
-
-}  // namespace
 
 uint64_t sceneHash(const Scene& scene) {
     Fnv1a h;
