@@ -16,4 +16,10 @@ void Drand48Sequence::next(std::span<float> out) {
     for (float& x : out) x = toUnitFloat(next1D());
 }
 
+void Drand48Sequence::saveFields(StateWriter& out) const {
+    out.values("state", std::span<const uint16_t>(m_state.data(), m_state.size()));
+}
+
+void Drand48Sequence::loadFields(StateReader& in) { in.values("state", std::span<uint16_t>(m_state.data(), m_state.size())); }
+
 }  // namespace rb

@@ -37,4 +37,34 @@ void EpochStrataSequence::next(std::span<float> out) {
     for (size_t k = 2; k < out.size(); ++k) out[k] = m_rng.next1D();
 }
 
+void EpochStrataSequence::saveFields(StateWriter& out) const {
+    m_rng.saveState(out);
+    out.value("streams", uint64_t(m_streams.size()));
+    out.value("turn", uint64_t(m_turn));
+    for (size_t i = 0; i < m_streams.size(); ++i) {
+        auto section = out.section("stream" + std::to_string(i));
+        out.values("order", m_streams[i].order);
+        out.value("next", uint64_t(m_streams[i].next));
+    }
+}
+
+void EpochStrataSequence::loadFields(StateReader& in) {
+    m_rng.loadState(in);
+    if (in.value<uint64_t>("streams") != m_streams.size()) in.fail("streams", "differs from this run's stream count");
+    const uint64_t turn = in.value<uint64_t>("turn");
+    if (turn >= m_streams.size()) in.fail("turn", "is not below the stream count");
+    m_turn = size_t(turn);
+    const uint32_t strata = uint32_t(m_side) * uint32_t(m_side);
+    for (size_t i = 0; i < m_streams.size(); ++i) {
+        auto section = in.section("stream" + std::to_string(i));
+        Stream& s = m_streams[i];
+        in.values("order", s.order);
+        for (uint32_t k : s.order)
+            if (k >= strata) in.fail("order", "holds stratum " + std::to_string(k) + " of " + std::to_string(strata));
+        const uint64_t next = in.value<uint64_t>("next");
+        if (next > s.order.size()) in.fail("next", "is past the end of the epoch");
+        s.next = size_t(next);
+    }
+}
+
 }  // namespace rb

@@ -29,4 +29,7 @@ void HaltonSequence::next(std::span<float> out) {
     for (size_t k = 0; k < out.size(); ++k) out[k] = toUnitFloat(radicalInverse(kHaltonBases[k], i));
 }
 
+void HaltonSequence::saveFields(StateWriter& out) const { out.value("index", m_index); }
+void HaltonSequence::loadFields(StateReader& in) { m_index = in.value<uint64_t>("index"); }
+
 }  // namespace rb

@@ -25,4 +25,18 @@ void HaltonCpSequence::next(std::span<float> out) {
         out[k] = toUnitFloat(rotate(radicalInverse(kHaltonBases[k], i), m_offset[k]));
 }
 
+void HaltonCpSequence::saveFields(StateWriter& out) const {
+    out.values("offset", std::span<const double>(m_offset.data(), m_offset.size()));
+    out.value("index", m_index);
+}
+
+void HaltonCpSequence::loadFields(StateReader& in) {
+    std::array<double, kMaxDimensions> offset{};
+    in.values("offset", std::span<double>(offset.data(), offset.size()));
+    for (double o : offset)
+        if (!(o >= 0 && o < 1)) in.fail("offset", "holds a value outside [0, 1)");
+    m_offset = offset;
+    m_index = in.value<uint64_t>("index");
+}
+
 }  // namespace rb

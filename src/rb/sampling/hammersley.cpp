@@ -16,4 +16,16 @@ void HammersleySequence::next(std::span<float> out) {
     for (size_t k = 1; k < out.size(); ++k) out[k] = toUnitFloat(radicalInverse(kHaltonBases[k - 1], i));
 }
 
+void HammersleySequence::saveFields(StateWriter& out) const {
+    out.value("m", m_m);
+    out.value("index", m_index);
+}
+
+void HammersleySequence::loadFields(StateReader& in) {
+    if (in.value<uint32_t>("m") != m_m) in.fail("m", "differs from this run's point count");
+    const uint32_t index = in.value<uint32_t>("index");
+    if (index >= m_m) in.fail("index", std::to_string(index) + " is not below m = " + std::to_string(m_m));
+    m_index = index;
+}
+
 }  // namespace rb

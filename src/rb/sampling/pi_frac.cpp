@@ -22,4 +22,13 @@ void PiFracSequence::next(std::span<float> out) {
     for (float& x : out) x = toUnitFloat(next1D());
 }
 
+void PiFracSequence::saveFields(StateWriter& out) const { out.value("q", m_q); }
+
+void PiFracSequence::loadFields(StateReader& in) {
+    const double q = in.value<double>("q");
+    // Q_0 may exceed the modulus (π + seed mod 100000); any finite Q >= 0 is a state.
+    if (!(std::isfinite(q) && q >= 0)) in.fail("q", "is not a finite number >= 0");
+    m_q = q;
+}
+
 }  // namespace rb

@@ -2,12 +2,14 @@
 // The project's pseudo-random generator: PCG32 (pcg-cpp). Streams are chosen
 // per (seed, task index), never per thread, so scheduling cannot change results.
 
+#include "rb/core/state_archive.h"
 #include "rb/core/vec.h"
 
 #include <pcg_random.hpp>
 
 #include <cstdint>
 #include <span>
+#include <sstream>
 #include <utility>
 
 namespace rb {
@@ -28,6 +30,21 @@ public:
     uint32_t nextU32() { return m_pcg(); }
     /// Uniform integer in [0, n).
     uint32_t nextBelow(uint32_t n) { return m_pcg(n); }
+
+    /// The generator's position, as pcg-cpp writes it ("multiplier increment
+    /// state"), so that a checkpoint's copy draws the same numbers next.
+    void saveState(StateWriter& out) const {
+        std::ostringstream os;
+        os << m_pcg;
+        out.text("pcg32", os.str());
+    }
+    void loadState(StateReader& in) {
+        std::istringstream is(in.text("pcg32"));
+        pcg32 loaded;
+        is >> loaded;  // fails on another multiplier (another engine)
+        if (is.fail() || !(is >> std::ws).eof()) in.fail("pcg32", "is not the state of a pcg32 generator");
+        m_pcg = loaded;
+    }
 
 private:
     pcg32 m_pcg;

@@ -31,6 +31,23 @@ public:
         return {v[0], v[1]};
     }
     virtual std::string name() const = 0;
+
+    /// Its position, so that a copy made with the same seed that loads it
+    /// draws the same points next (a checkpoint, render/checkpoint.h). The
+    /// name goes first: a checkpoint of another sequence is refused.
+    void saveState(StateWriter& out) const {
+        out.text("name", name());
+        saveFields(out);
+    }
+    void loadState(StateReader& in) {
+        const std::string saved = in.text("name");
+        if (saved != name()) in.fail("name", "is sequence \"" + saved + "\", this run draws from \"" + name() + "\"");
+        loadFields(in);
+    }
+
+protected:
+    virtual void saveFields(StateWriter& out) const = 0;
+    virtual void loadFields(StateReader& in) = 0;
 };
 
 /// The default: independent PCG32 values, one per coordinate.
@@ -41,6 +58,10 @@ public:
         for (float& x : out) x = m_rng.next1D();
     }
     std::string name() const override { return "pcg"; }
+
+protected:
+    void saveFields(StateWriter& out) const override { m_rng.saveState(out); }
+    void loadFields(StateReader& in) override { m_rng.loadState(in); }
 
 private:
     Rng m_rng;

@@ -52,6 +52,16 @@ public:
     explicit CRandSequence(uint64_t seed);
     void next(std::span<float> out) override;
     std::string name() const override { return "rand"; }
+
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
+
+private:
+    /// rand() keeps its state to itself: a checkpoint holds the seed and the
+    /// number of draws, and loading replays them (the one replayed state).
+    unsigned m_seed;
+    uint64_t m_draws = 0;
 };
 
 /// drand48's 48-bit LCG (X' = 0x5DEECE66D·X + 0xB mod 2^48, value X'/2^48)
@@ -66,6 +76,10 @@ public:
     /// The next value alone, for tests.
     double next1D();
 
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
+
 private:
     std::array<unsigned short, 3> m_state{};
 };
@@ -79,6 +93,10 @@ public:
     void next(std::span<float> out) override;
     std::string name() const override { return "halton"; }
 
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
+
 private:
     uint64_t m_index = 1;
 };
@@ -90,6 +108,10 @@ public:
     explicit HammersleySequence(uint32_t m = 10000);
     void next(std::span<float> out) override;
     std::string name() const override { return "hammersley"; }
+
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
 
 private:
     uint32_t m_m;
@@ -113,6 +135,10 @@ public:
     /// The next value alone, for tests.
     double next1D();
 
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
+
 private:
     double m_q;
 };
@@ -133,6 +159,10 @@ public:
     /// The two per-dimension scramble seeds, for tests.
     std::array<uint32_t, 2> scrambleSeeds() const { return {m_seeds[0], m_seeds[1]}; }
 
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
+
 private:
     /// Per pair k: the x and y scramble seeds (2k, 2k+1); for k ≥ 1 also the index shuffle (at kPairs·2 + k).
     static constexpr size_t kPairs = kMaxDimensions / 2;
@@ -149,6 +179,10 @@ public:
     std::string name() const override { return "halton-cp"; }
     /// The offset added to every point, for tests.
     std::array<double, 2> offset() const { return {m_offset[0], m_offset[1]}; }
+
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
 
 private:
     std::array<double, kMaxDimensions> m_offset{};
@@ -185,6 +219,10 @@ public:
     EpochStrataSequence(uint64_t seed, int strataPerSide, int streams);
     void next(std::span<float> out) override;
     std::string name() const override { return "strata"; }
+
+protected:
+    void saveFields(StateWriter& out) const override;
+    void loadFields(StateReader& in) override;
 
 private:
     struct Stream {

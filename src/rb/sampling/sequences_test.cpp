@@ -255,6 +255,41 @@ TEST(OwenScramble, SobolOwenPaddedPairsAreNetsAndDifferFromTheFirstPair) {
     }
 }
 
+// A checkpoint's copy: a fresh sequence of the same seed that loads the
+// state goes on with the same points, bit for bit (render/checkpoint.h).
+TEST(Sequences, EveryNameContinuesFromItsSavedState) {
+    for (const std::string& name : sequenceNames()) {
+        std::vector<std::array<float, 6>> expected(260);
+        {
+            auto straight = makeSequence(name, 13);
+            for (auto& p : expected) straight->next(p);
+        }
+        auto first = makeSequence(name, 13);
+        std::array<float, 6> p{};
+        for (int i = 0; i < 200; ++i) first->next(p);  // past the first epoch of each strata stream (3 x 64 points)
+        StateWriter out;
+        first->saveState(out);
+        first.reset();  // rand() is global
+        auto resumed = makeSequence(name, 13);
+        StateReader in(out.bytes(), "s.rbck");
+        resumed->loadState(in);
+        in.expectEnd();
+        for (size_t i = 200; i < expected.size(); ++i) {
+            resumed->next(p);
+            ASSERT_EQ(p, expected[i]) << name << " point " << i;
+        }
+    }
+    StateWriter out;
+    makeSequence("halton", 1)->saveState(out);
+    StateReader in(out.bytes(), "s.rbck");
+    try {
+        makeSequence("pcg", 1)->loadState(in);
+        FAIL() << "no exception";
+    } catch (const InputError& e) {
+        EXPECT_STREQ(e.what(), "s.rbck: error: checkpoint field 'name': is sequence \"halton\", this run draws from \"pcg\"");
+    }
+}
+
 TEST(Sequences, EveryNameStartsAPointOfManyCoordinatesWithItsTwoDimensionalPoint) {
     for (const std::string& name : sequenceNames()) {
         float many[PointSequence::kMaxDimensions];

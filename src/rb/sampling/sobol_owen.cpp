@@ -65,4 +65,14 @@ void SobolOwenSequence::next(std::span<float> out) {
     }
 }
 
+void SobolOwenSequence::saveFields(StateWriter& out) const {
+    out.values("seeds", std::span<const uint32_t>(m_seeds.data(), m_seeds.size()));
+    out.value("index", m_index);
+}
+
+void SobolOwenSequence::loadFields(StateReader& in) {
+    in.values("seeds", std::span<uint32_t>(m_seeds.data(), m_seeds.size()));
+    m_index = in.value<uint32_t>("index");
+}
+
 }  // namespace rb
