@@ -13,6 +13,18 @@ void ImageSum::merge(const ImageSum& other) {
     count += other.count;
 }
 
+void ImageSum::saveState(StateWriter& out) const {
+    out.value("count", count);
+    out.values("sums", sums);
+}
+
+void ImageSum::loadState(StateReader& in) {
+    const int64_t n = in.value<int64_t>("count");
+    if (n < 0) in.fail("count", "is negative");
+    in.values("sums", sums);
+    count = n;
+}
+
 Film weightedImage(int width, int height, const std::vector<WeightedSum>& parts, const Film* base) {
     Film film = base ? *base : Film(width, height);
     RB_CHECK(film.width() == width && film.height() == height);

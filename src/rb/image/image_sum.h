@@ -5,6 +5,7 @@
 // same settings combine by summing them (merge), which is what MPI ranks,
 // merged outputs and checkpoints need.
 
+#include "rb/core/state_archive.h"
 #include "rb/image/film.h"
 
 #include <cstdint>
@@ -21,6 +22,9 @@ struct ImageSum {
     bool empty() const { return sums.empty(); }
     /// Adds another run's sums and count (the same image size).
     void merge(const ImageSum& other);
+    /// The sums and the count, for a checkpoint; loading needs the same image size.
+    void saveState(StateWriter& out) const;
+    void loadState(StateReader& in);
 };
 
 struct WeightedSum {

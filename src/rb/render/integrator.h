@@ -4,6 +4,8 @@
 // direction for the ray-bundle method, one batch of chain steps for the light
 // tracers), each folded into a running image estimate.
 
+#include "rb/core/error.h"
+#include "rb/core/state_archive.h"
 #include "rb/image/film.h"
 #include "rb/image/image_sum.h"
 
@@ -28,6 +30,12 @@ public:
     virtual std::string unitName() const { return "iterations"; }
     /// One line with the method and all of its settings, logged at startup.
     virtual std::string describe() const = 0;
+    /// Everything the next iterations depend on (estimates, radiance, every
+    /// generator's position), so that a fresh integrator of the same scene and
+    /// settings that loads it continues bit for bit (render/checkpoint.h).
+    /// Not pure, so that a test's stand-in need not say it has none.
+    virtual void saveState(StateWriter&) const { throw InputError("this integrator cannot save its state"); }
+    virtual void loadState(StateReader&) { throw InputError("this integrator cannot load a state"); }
 };
 
 }  // namespace rb

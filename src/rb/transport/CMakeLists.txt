@@ -5,4 +5,4 @@ add_subdirectory(light)
 rb_module(NAME transport
   SOURCES methods.cpp
   DEPS rb_path_tracer rb_bundle rb_light rb_render
-  TESTS methods_test.cpp image_sum_test.cpp)
+  TESTS methods_test.cpp image_sum_test.cpp resume_test.cpp)

@@ -27,6 +27,11 @@ public:
     }
     Film image() const override { return m_iteration.image(); }
     std::vector<const ImageSum*> imageSums() const override { return m_iteration.imageSums(); }
+    void saveState(StateWriter& out) const override { out.state("iteration", m_iteration); }
+    void loadState(StateReader& in) override {
+        in.state("iteration", m_iteration);
+        m_next = m_iteration.iterations();
+    }
     std::string describe() const override {
         std::ostringstream os;
         os << m_iteration.options().describe() << " map=" << m_iteration.mapResolution()

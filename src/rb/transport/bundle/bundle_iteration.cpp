@@ -155,6 +155,51 @@ void BundleIteration::step(bool estimateImage) {
     ++m_iterations;
 }
 
+void BundleIteration::saveState(StateWriter& out) const {
+    out.value("iterations", m_iterations);
+    out.value("d", m_d);
+    out.values("L.plus", m_L.plus);
+    out.values("L.minus", m_L.minus);
+    out.values("I.plus", m_I.plus);
+    out.values("I.minus", m_I.minus);
+    out.values("D.plus", m_D.plus);
+    out.values("D.minus", m_D.minus);
+    out.values("direct-average.front", m_directAverage.front);
+    out.values("direct-average.back", m_directAverage.back);
+    out.value("direct-average.count", m_directAverage.count);
+    out.values("semi-average.front", m_average.front);
+    out.values("semi-average.back", m_average.back);
+    out.state("bundle-sum", m_bundleSum);
+    out.state("direct-sum", m_directSum);
+    out.state("gather-sum", m_gatherSum);
+    out.state("directions", *m_directions);
+    out.state("raster", m_rasterRng);
+}
+
+void BundleIteration::loadState(StateReader& in) {
+    m_iterations = in.value<int64_t>("iterations");
+    if (m_iterations < 0) in.fail("iterations", "is negative");
+    m_d = in.value<Vec3>("d");
+    in.values("L.plus", m_L.plus);
+    in.values("L.minus", m_L.minus);
+    in.values("I.plus", m_I.plus);
+    in.values("I.minus", m_I.minus);
+    // D and the direct average have the patch count with shadow rays (the
+    // constructor's first patchDirect sized them), none without.
+    in.values("D.plus", m_D.plus);
+    in.values("D.minus", m_D.minus);
+    in.values("direct-average.front", m_directAverage.front);
+    in.values("direct-average.back", m_directAverage.back);
+    m_directAverage.count = in.value<int64_t>("direct-average.count");
+    in.values("semi-average.front", m_average.front);
+    in.values("semi-average.back", m_average.back);
+    in.state("bundle-sum", m_bundleSum);
+    in.state("direct-sum", m_directSum);
+    in.state("gather-sum", m_gatherSum);
+    in.state("directions", *m_directions);
+    in.state("raster", m_rasterRng);
+}
+
 Film BundleIteration::image() const {
     const int64_t n = m_bundleSum.count;
     if (n == 0) return Film(m_eye.width(), m_eye.height());

@@ -58,6 +58,15 @@ public:
     /// The shadow-ray direct light, or nullptr (Direct::Bundle, or no emitter small enough).
     const DirectLight* directLight() const { return m_direct.get(); }
 
+    /// The chain's whole state: L, I and D along ±d, d itself, the direct
+    /// and semi-iteration averages, the image sums, the directions' sequence
+    /// and the raster generator (docs/checkpoint.md). The rest is rebuilt
+    /// from the scene and the settings (geometry, item buffer, the emitter
+    /// sampler) or lives within one step (the engine's lines, the per-patch
+    /// eye values). Loading needs an iteration of the same scene and options.
+    void saveState(StateWriter& out) const;
+    void loadState(StateReader& in);
+
     const PhaseTimes& times() const { return m_times; }
     void resetTimes() { m_times = {}; }
     /// Memory that grows with the patch count, per patch: the iteration state

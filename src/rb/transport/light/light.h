@@ -69,6 +69,9 @@ struct ChainStats {
     int64_t splats = 0;        ///< vertices that reached a pixel
     /// Largest luminance of the power carried to a hit point, over all chains and steps.
     double maxCarriedLuminance = 0;
+
+    void saveState(StateWriter& out) const;
+    void loadState(StateReader& in);
 };
 
 /// Statistics of an integrator made by makeSingleRayIntegrator() or makeLightTracer();

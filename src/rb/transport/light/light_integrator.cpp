@@ -35,6 +35,22 @@ std::string LightOptions::describe() const {
     return os.str();
 }
 
+void ChainStats::saveState(StateWriter& out) const {
+    out.value("rays", rays);
+    out.value("eye-connections", eyeConnections);
+    out.value("walks", walks);
+    out.value("splats", splats);
+    out.value("max-carried-luminance", maxCarriedLuminance);
+}
+
+void ChainStats::loadState(StateReader& in) {
+    rays = in.value<int64_t>("rays");
+    eyeConnections = in.value<int64_t>("eye-connections");
+    walks = in.value<int64_t>("walks");
+    splats = in.value<int64_t>("splats");
+    maxCarriedLuminance = in.value<double>("max-carried-luminance");
+}
+
 namespace {
 
 class LightIntegratorBase : public Integrator {
@@ -136,6 +152,22 @@ public:
            << ", shading normals: Veach adjoint correction (exactly 1 on flat patches)"
            << ", environment light emitted through the bounding sphere's disk";
         return os.str();
+    }
+
+    // The emitter image M·Le is computed from the scene alone, and the splat
+    // lists live within one iterate(): neither is state.
+    void saveState(StateWriter& out) const override {
+        out.value("done", m_done);
+        out.state("image", m_image);
+        out.value("chains", uint64_t(m_chains.size()));
+        for (size_t c = 0; c < m_chains.size(); ++c) out.state("chain" + std::to_string(c), m_chains[c]);
+    }
+    void loadState(StateReader& in) override {
+        m_done = in.value<int64_t>("done");
+        if (m_done < 0) in.fail("done", "is negative");
+        in.state("image", m_image);
+        if (in.value<uint64_t>("chains") != m_chains.size()) in.fail("chains", "differs from this run's chain count");
+        for (size_t c = 0; c < m_chains.size(); ++c) in.state("chain" + std::to_string(c), m_chains[c]);
     }
 
     ChainStats stats() const override {

@@ -22,6 +22,15 @@ public:
     /// Traces one complete walk, appending its splats.
     void walk(std::vector<Splat>& splats);
     const ChainStats& stats() const { return m_stats; }
+    /// Walks are independent: the generator and the statistics are all of it.
+    void saveState(StateWriter& out) const {
+        out.state("rng", m_rng);
+        out.state("stats", m_stats);
+    }
+    void loadState(StateReader& in) {
+        in.state("rng", m_rng);
+        in.state("stats", m_stats);
+    }
 
     /// Safety stop for albedo-1 scenes where roulette never ends a walk; the
     /// missing tail is below a_max^kMaxBounces.

@@ -27,6 +27,34 @@ LightVertex makeLightVertex(const Scene& scene, const Ray& ray, const Hit& hit, 
     return v;
 }
 
+void LightVertex::saveState(StateWriter& out) const {
+    out.value("patch", patch);
+    out.value("p", p);
+    out.value("ng", ng);
+    out.value("ns", ns);
+    out.values("frame", std::vector<Vec3>{frame.s, frame.t, frame.n});
+    out.value("arrive", wArrive);
+    out.value("power", power);
+    out.value("flat", flat);
+}
+
+void LightVertex::loadState(StateReader& in, const Scene& scene) {
+    patch = in.value<uint32_t>("patch");
+    if (patch >= scene.patches().size())
+        in.fail("patch", std::to_string(patch) + " is not a patch of the scene (" +
+                             std::to_string(scene.patches().size()) + " patches)");
+    p = in.value<Vec3>("p");
+    ng = in.value<Vec3>("ng");
+    ns = in.value<Vec3>("ns");
+    std::vector<Vec3> axes(3);
+    in.values("frame", axes);
+    frame.s = axes[0], frame.t = axes[1], frame.n = axes[2];
+    wArrive = in.value<Vec3>("arrive");
+    power = in.value<Rgb>("power");
+    flat = in.flag("flat");
+    bsdf = scene.materialOf(patch).bsdf.get();
+}
+
 float shadingCorrection(const LightVertex& v, Vec3 wNext) {
     if (v.flat) return 1.0f;
     float den = std::fabs(dot(v.wArrive, v.ng)) * std::fabs(dot(wNext, v.ns));

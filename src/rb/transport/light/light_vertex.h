@@ -32,6 +32,11 @@ struct LightVertex {
     bool flat = true;    ///< ns == ng: the shading-normal correction is exactly 1
 
     Vec3 localArrive() const { return frame.toLocal(wArrive); }
+
+    /// Every member; loading takes the BSDF from the patch's material in
+    /// `scene` and refuses a patch the scene does not have.
+    void saveState(StateWriter& out) const;
+    void loadState(StateReader& in, const Scene& scene);
 };
 
 /// The vertex a ray hit; `power` is what it carries there.

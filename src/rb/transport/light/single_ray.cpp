@@ -13,6 +13,35 @@ SingleRayChain::SingleRayChain(const Scene& scene, std::unique_ptr<PointSequence
     : m_scene(&scene), m_rng(0, 0), m_points(std::move(points)), m_walkLength(std::max(1, walkLength)),
       m_emittedLum(sourcePower(scene).luminance()) {}
 
+void SingleRayChain::saveState(StateWriter& out) const {
+    if (m_points) out.state("points", *m_points);
+    else out.state("rng", m_rng);
+    out.value("walk-length", m_walkLength);
+    out.value("steps", m_steps);
+    out.value("estimating", m_estimating);
+    out.value("has-point", m_point.has_value());
+    if (m_point) {
+        auto section = out.section("point");
+        m_point->saveState(out);
+    }
+    out.state("stats", m_stats);
+}
+
+void SingleRayChain::loadState(StateReader& in) {
+    if (m_points) in.state("points", *m_points);
+    else in.state("rng", m_rng);
+    if (in.value<int64_t>("walk-length") != m_walkLength) in.fail("walk-length", "differs from this run's");
+    m_steps = in.value<int64_t>("steps");
+    if (m_steps < 0) in.fail("steps", "is negative");
+    m_estimating = in.flag("estimating");
+    m_point.reset();
+    if (in.flag("has-point")) {
+        auto section = in.section("point");
+        m_point.emplace().loadState(in, *m_scene);
+    }
+    in.state("stats", m_stats);
+}
+
 std::optional<Splat> SingleRayChain::step() {
     if (!(m_emittedLum > 0)) return std::nullopt;  // nothing emits: L = 0 beyond M·Le
     const bool walkStart = atWalkStart();

@@ -73,6 +73,11 @@ public:
     /// Coordinates of the randomization point of one step.
     static constexpr size_t kPointDimensions = 6;
 
+    /// Its generator or sequence, steps, point and statistics (a checkpoint);
+    /// loading needs a chain made for the same scene, stream and walk length.
+    void saveState(StateWriter& out) const;
+    void loadState(StateReader& in);
+
 private:
     const Scene* m_scene;
     Rng m_rng;

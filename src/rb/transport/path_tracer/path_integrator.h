@@ -24,6 +24,9 @@ public:
     std::vector<const ImageSum*> imageSums() const override { return {&m_image}; }
     std::string unitName() const override { return "spp"; }
     std::string describe() const override;
+    /// The sums and the ray count: iteration i draws from streams of (seed, i) alone.
+    void saveState(StateWriter& out) const override;
+    void loadState(StateReader& in) override;
 
     /// Iterations (samples per pixel) folded into the image so far.
     int64_t samplesPerPixel() const { return m_image.count; }

@@ -74,6 +74,16 @@ Film PathTracer::image() const {
     return weightedImage(m_width, m_height, {{&m_image, 1.0 / double(m_image.count)}});
 }
 
+void PathTracer::saveState(StateWriter& out) const {
+    out.state("image", m_image);
+    out.value("rays", m_rays);
+}
+
+void PathTracer::loadState(StateReader& in) {
+    in.state("image", m_image);
+    m_rays = in.value<uint64_t>("rays");
+}
+
 std::string PathTracer::describe() const {
     std::ostringstream os;
     os << "path tracer: BSDF sampling" << (m_options.nee ? " + NEE, MIS power heuristic" : " only") << ", "
