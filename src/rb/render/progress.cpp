@@ -13,9 +13,11 @@ ProgressMode progressMode(bool quiet) {
     return stderrIsTerminal() ? ProgressMode::Terminal : ProgressMode::Lines;
 }
 
-Progress::Progress(std::string unit, int64_t total, double seconds, ProgressMode mode)
+Progress::Progress(std::string unit, int64_t total, double seconds, ProgressMode mode, double secondsSoFar)
     : m_unit(std::move(unit)), m_total(total), m_seconds(seconds), m_mode(mode),
-      m_start(std::chrono::steady_clock::now()), m_lastDraw(m_start) {}
+      m_start(std::chrono::steady_clock::now() -
+              std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(secondsSoFar))),
+      m_lastDraw(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() {
     // A line redrawn in place has no newline of its own yet.

@@ -22,8 +22,10 @@ ProgressMode progressMode(bool quiet);
 class Progress {
 public:
     static constexpr double kLinePeriodSeconds = 5;
-    /// total: units to do (0 if unknown); seconds: time limit (0 if none).
-    Progress(std::string unit, int64_t total, double seconds, ProgressMode mode);
+    /// total: units to do (0 if unknown); seconds: time limit (0 if none);
+    /// secondsSoFar: the time of the units a resumed run starts with, so that
+    /// the elapsed time, the rate and the ETA are those of the whole render.
+    Progress(std::string unit, int64_t total, double seconds, ProgressMode mode, double secondsSoFar = 0);
     ~Progress();
     /// Redraws at most ~10 times a second (Lines: every kLinePeriodSeconds).
     void update(int64_t done);

@@ -1,0 +1,205 @@
+// The checkpoint file: what is written reads back; a file cut short at any
+// byte, any byte damaged, or something else entirely is an InputError that
+// names the file and what is wrong, never a crash. And the render loop
+// resumes where the checkpoint left off.
+#include "rb/render/checkpoint.h"
+#include "rb/render/render_loop.h"
+
+#include "rb/core/error.h"
+#include "rb/testing/errors.h"
+#include "rb/testing/temp_dir.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace rb {
+namespace {
+
+using test::inputErrorMessage;
+
+/// An integrator whose state is its count and one sum; its image is the count.
+class CountingIntegrator final : public Integrator {
+public:
+    explicit CountingIntegrator(int sleepMs = 0) : m_sleepMs(sleepMs) { m_sum = ImageSum(2); }
+    void iterate(int64_t index) override {
+        EXPECT_EQ(index, m_sum.count);
+        if (m_sleepMs > 0) std::this_thread::sleep_for(std::chrono::milliseconds(m_sleepMs));
+        m_sum.sums[0] += double(index);
+        ++m_sum.count;
+    }
+    Film image() const override {
+        Film f(1, 1);
+        f[0] = Rgb(float(m_sum.count));
+        return f;
+    }
+    std::vector<const ImageSum*> imageSums() const override { return {&m_sum}; }
+    std::string describe() const override { return "counting"; }
+    void saveState(StateWriter& out) const override { out.state("sum", m_sum); }
+    void loadState(StateReader& in) override { in.state("sum", m_sum); }
+    ImageSum m_sum;
+    int m_sleepMs;
+};
+
+std::vector<uint8_t> readBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+CheckpointInfo sampleInfo() {
+    CheckpointInfo info;
+    info.sceneHash = "0123456789abcdef";
+    info.settings.set("seed", int64_t(3), ParameterOrigin::commandLine());
+    info.settings.set("gather-radius", std::string("1.5"), ParameterOrigin::commandLine());
+    info.iterations = 5;
+    info.seconds = 2.25;
+    return info;
+}
+
+TEST(Checkpoint, WhatIsWrittenReadsBack) {
+    test::TempDir dir("checkpoint");
+    const std::string file = dir.path("a.rbck");
+    CountingIntegrator it;
+    for (int i = 0; i < 5; ++i) it.iterate(i);
+    writeCheckpoint(file, sampleInfo(), it);
+    const Checkpoint c(file);
+    EXPECT_EQ(c.info().sceneHash, "0123456789abcdef");
+    EXPECT_EQ(c.info().iterations, 5);
+    EXPECT_EQ(c.info().seconds, 2.25);
+    EXPECT_EQ(c.info().ranks, 1u);
+    EXPECT_EQ(c.info().rank, 0u);
+    EXPECT_EQ(c.info().settings.toJson(), sampleInfo().settings.toJson());
+    EXPECT_EQ(c.info().settings.origin("seed")->kind, ParameterOrigin::Kind::Checkpoint);
+    CountingIntegrator fresh;
+    c.restore(fresh);
+    EXPECT_EQ(fresh.m_sum.count, 5);
+    EXPECT_EQ(fresh.m_sum.sums, it.m_sum.sums);
+    // No temporary beside it.
+    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(file).parent_path()))
+        EXPECT_EQ(e.path().filename(), "a.rbck");
+}
+
+TEST(Checkpoint, EveryTruncationAndEveryDamagedByteIsOneNamedInputError) {
+    test::TempDir dir("checkpoint");
+    const std::string good = dir.path("good.rbck"), bad = dir.path("bad.rbck");
+    CountingIntegrator it;
+    it.iterate(0);
+    writeCheckpoint(good, sampleInfo(), it);
+    const std::vector<uint8_t> bytes = readBytes(good);
+    const auto openAndRestore = [&] {
+        const Checkpoint c(bad);
+        CountingIntegrator fresh;
+        c.restore(fresh);
+    };
+    for (size_t n = 0; n < bytes.size(); ++n) {
+        writeBytes(bad, std::vector<uint8_t>(bytes.begin(), bytes.begin() + std::ptrdiff_t(n)));
+        const std::string e = inputErrorMessage(openAndRestore);
+        EXPECT_EQ(e.rfind(bad + ": error: ", 0), 0u) << n << " bytes: " << e;
+    }
+    for (size_t i = 0; i < bytes.size(); ++i) {
+        std::vector<uint8_t> damaged = bytes;
+        damaged[i] ^= 0x40;
+        writeBytes(bad, damaged);
+        const std::string e = inputErrorMessage(openAndRestore);
+        EXPECT_EQ(e.rfind(bad + ": error: ", 0), 0u) << "byte " << i << ": " << e;
+    }
+    writeBytes(bad, std::vector<uint8_t>(bytes.begin(), bytes.end() - 1));
+    EXPECT_EQ(inputErrorMessage(openAndRestore),
+              bad + ": error: checkpoint is truncated: its header announces " + std::to_string(bytes.size() - 40) +
+                  " bytes of state, the file holds " + std::to_string(bytes.size() - 41));
+    std::vector<uint8_t> flipped = bytes;
+    flipped.back() ^= 1;
+    writeBytes(bad, flipped);
+    EXPECT_EQ(inputErrorMessage(openAndRestore),
+              bad + ": error: checkpoint is damaged: its checksum does not match its contents");
+    std::vector<uint8_t> later = bytes;
+    later[8] = 2;
+    writeBytes(bad, later);
+    EXPECT_EQ(inputErrorMessage(openAndRestore),
+              bad + ": error: checkpoint format version 2; this raybundle reads version 1");
+}
+
+TEST(Checkpoint, AFileThatIsNoCheckpointIsNamed) {
+    test::TempDir dir("checkpoint");
+    const std::string text = dir.write("scene.rbck", "{\"camera\": {}, \"objects\": [1, 2, 3], \"materials\": {}}\n");
+    EXPECT_EQ(inputErrorMessage([&] { Checkpoint c(text); }),
+              text + ": error: not a raybundle checkpoint (its first bytes are not the checkpoint signature)");
+    const std::string missing = dir.path("missing.rbck");
+    EXPECT_EQ(inputErrorMessage([&] { Checkpoint c(missing); }).rfind(missing + ": error: cannot read checkpoint: ", 0),
+              0u);
+    const std::string folder = std::filesystem::path(text).parent_path().string();
+    EXPECT_NE(inputErrorMessage([&] { Checkpoint c(folder); }).find(": error: cannot read checkpoint: "), std::string::npos);
+}
+
+TEST(Checkpoint, TheStateOfAnotherIntegratorIsRefused) {
+    test::TempDir dir("checkpoint");
+    const std::string file = dir.path("a.rbck");
+    CountingIntegrator it;
+    it.iterate(0);
+    writeCheckpoint(file, sampleInfo(), it);
+    const Checkpoint c(file);
+    class Other final : public Integrator {
+    public:
+        void iterate(int64_t) override {}
+        Film image() const override { return {}; }
+        std::vector<const ImageSum*> imageSums() const override { return {}; }
+        std::string describe() const override { return "other"; }
+        void loadState(StateReader& in) override { in.value<int64_t>("count"); }
+    } other;
+    EXPECT_EQ(inputErrorMessage([&] { c.restore(other); }),
+              file + ": error: checkpoint holds the field 'integrator.sum.count' where 'integrator.count' was expected "
+                     "(a checkpoint of another method or build)");
+}
+
+TEST(RenderLoop, AResumedRunStartsAtItsCheckpointAndCountsItsTime) {
+    CountingIntegrator it;
+    for (int i = 0; i < 4; ++i) it.iterate(i);
+    RenderSettings s;
+    s.iterations = 10;
+    s.quiet = true;
+    RunCheckpoints state;
+    state.done = 4;
+    state.seconds = 100;
+    RenderStats stats = runProgressive(it, s, {}, {}, 1, state);
+    EXPECT_EQ(stats.iterations, 10);
+    EXPECT_EQ(it.m_sum.count, 10);
+    EXPECT_GE(stats.seconds, 100);
+    // A budget the checkpoint has already spent: no iteration.
+    s.iterations = 10;
+    state.done = 10;
+    stats = runProgressive(it, s, {}, {}, 1, state);
+    EXPECT_EQ(stats.iterations, 10);
+    EXPECT_EQ(it.m_sum.count, 10);
+    s.iterations = 0;
+    s.timeSeconds = 50;  // less than the checkpoint's 100 s
+    stats = runProgressive(it, s, {}, {}, 1, state);
+    EXPECT_EQ(it.m_sum.count, 10);
+}
+
+TEST(RenderLoop, SavesTheStateAfterIterationsButNotTheLast) {
+    CountingIntegrator it(/*sleepMs=*/1);
+    RenderSettings s;
+    s.iterations = 5;
+    s.quiet = true;
+    RunCheckpoints state;
+    std::vector<int64_t> saved;
+    state.save = [&](int64_t done, double seconds) {
+        EXPECT_EQ(done, it.m_sum.count);
+        EXPECT_GT(seconds, 0);
+        saved.push_back(done);
+    };
+    state.everySeconds = 1e-6;  // less than an iteration's 1 ms
+    runProgressive(it, s, {}, {}, 1, state);
+    EXPECT_EQ(saved, (std::vector<int64_t>{1, 2, 3, 4}));
+}
+
+}  // namespace
+}  // namespace rb
