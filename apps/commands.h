@@ -2,6 +2,7 @@
 // The CLI's subcommands. Each registers its flags in the constructor and does
 // its work in run(), which may throw rb::InputError (exit code 2).
 
+#include "checkpoint_flags.h"
 #include "cli_util.h"
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,7 @@ struct RenderCommand {
     std::string output, png;
     double exposure = 0;
     std::string displayServer;  ///< HOST:PORT of a tev viewer; empty: none
+    CheckpointFlags checkpointFlags;
 };
 
 struct InfoCommand {

@@ -6,6 +6,7 @@
 #include "rb/render/interrupt.h"
 #include "rb/render/progress.h"
 #include "rb/render/render_loop.h"
+#include "rb/transport/resume.h"
 
 #include <tbb/global_control.h>
 
@@ -30,6 +31,7 @@ RenderCommand::RenderCommand(CLI::App& parent) {
     app->add_option("--exposure", exposure, "PNG exposure in stops");
     app->add_option("--display-server", displayServer,
                     "Show the image in the tev viewer at HOST:PORT as it renders (tev listens on 127.0.0.1:14158)");
+    checkpointFlags.add(*app);
 }
 
 int RenderCommand::run() {
@@ -40,6 +42,7 @@ int RenderCommand::run() {
     if (app->count("--spp") > 0 && spp < 1) throw InputError("--spp: must be >= 1, got " + std::to_string(spp));
     if (app->count("--output") > 0 && output.empty()) throw InputError("--output: the file name is empty");
     if (app->count("--display-server") > 0) parseHostPort("--display-server", displayServer);
+    std::optional<Checkpoint> resumed = checkpointFlags.open();
     ParameterSet commandLine = parameterFlags.given();
     if (spp > 0) {
         const ParameterSpec& iterations = specNamed(runParameters(), "iterations");
@@ -47,12 +50,14 @@ int RenderCommand::run() {
             throw InputError("--spp and --iterations disagree; give one");
         commandLine.set("iterations", spp, ParameterOrigin::commandLine());
     }
-    RunParameters run = resolveRun(std::move(commandLine), parameterFlags.quiet, sceneFlags.scene);
+    RunParameters run = resumed ? resolveResumedRun(std::move(commandLine), parameterFlags.quiet, sceneFlags.scene, *resumed)
+                                : resolveRun(std::move(commandLine), parameterFlags.quiet, sceneFlags.scene);
     RenderSettings& settings = run.settings;
     settings.writeEveryIterations = writeEveryIterations;
     settings.writeEverySeconds = writeEverySeconds;
     const Method& method = findMethod(settings.method);
     completeBudget(run);
+    if (resumed) checkResumedBudget(run, *resumed);
 
     std::string sceneName = std::filesystem::path(sceneFlags.scene.substr(0, sceneFlags.scene.find(':'))).stem().string();
     if (output.empty()) output = sceneName + "-" + settings.method + ".exr";
@@ -64,18 +69,24 @@ int RenderCommand::run() {
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
     auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
+    if (resumed) checkResumedScene(*scene, *resumed);
     auto integrator = createIntegrator(*scene, settings, run.parameters);
+    if (resumed) resumed->restore(*integrator);
     if (!settings.quiet) {
         std::fprintf(stderr, "raybundle: %s: %zu patches, %dx%d\n", sceneFlags.scene.c_str(), scene->patches().size(),
                      scene->camera().width(), scene->camera().height());
         std::fprintf(stderr, "raybundle: %s\nraybundle: %s\n", settings.describe().c_str(),
                      integrator->describe().c_str());
     }
-    // The EXR and the PNG appear together or not at all.
-    auto writeOutputs = [&](const Film& image) {
+    const RunCheckpoints state = checkpointFlags.start(resumed ? &*resumed : nullptr, run, *scene, *integrator);
+    resumed.reset();  // its copy of the state is loaded
+    // The EXR and the PNG appear together or not at all; at the run's end,
+    // or a signal's, with the checkpoint of the same iteration.
+    auto writeOutputs = [&](const Film* image, const RenderStats* end) {
         AtomicFileSet outputs;
-        writeExr(output, image, &outputs);
-        if (!png.empty()) writePng(png, image, float(exposure), &outputs);
+        if (image) writeExr(output, *image, &outputs);
+        if (image && !png.empty()) writePng(png, *image, float(exposure), &outputs);
+        if (end) checkpointFlags.stage(*end, outputs);
         outputs.commit();
     };
     // Live view: the image after the first iteration, about once a second,
@@ -93,25 +104,33 @@ int RenderCommand::run() {
         sendToDisplay = [&](const Film& image, int64_t) { display.send(image, displayName); };
     const InterruptGuard interrupts;
     RenderStats stats = runProgressive(
-        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(image); }, sendToDisplay);
+        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(&image, nullptr); }, sendToDisplay, 1, state);
     if (sendToDisplay) sendToDisplay(integrator->image(), stats.iterations);
     if (stats.signal != 0) {
         // Stopped between iterations: with progressive output the image so far
-        // is as valid as any progressive write; without, nothing is written.
+        // is as valid as any progressive write; without, no image is written.
+        // The checkpoint is, either way.
         const bool progressive = settings.writeEveryIterations > 0 || settings.writeEverySeconds > 0;
-        if (progressive) writeOutputs(integrator->image());
+        const Film image = progressive ? integrator->image() : Film();
+        writeOutputs(progressive ? &image : nullptr, &stats);
+        std::string wrote = progressive ? output : "";
+        if (!checkpointFlags.file().empty() && checkpointFlags.written())
+            wrote += (wrote.empty() ? "" : " and ") + checkpointFlags.file();
+        std::string what = wrote.empty() ? "nothing written" : "wrote " + wrote;
+        if (!progressive) what += std::string(wrote.empty() ? " " : "; no image ") + "(--write-every-seconds keeps partial images)";
         std::fprintf(stderr, "raybundle: interrupted by %s after %lld %s; %s\n",
                      stats.signal == SIGINT ? "SIGINT" : "SIGTERM", (long long)stats.iterations,
-                     integrator->unitName().c_str(),
-                     progressive ? ("wrote " + output).c_str() : "nothing written (--write-every-seconds keeps partial images)");
+                     integrator->unitName().c_str(), what.c_str());
         return 128 + stats.signal;
     }
     Film image = integrator->image();
-    writeOutputs(image);
+    writeOutputs(&image, &stats);
     if (!settings.quiet)
-        std::fprintf(stderr, "raybundle: %lld %s in %.2f s (%.2f/s); wrote %s%s%s\n", (long long)stats.iterations,
+        std::fprintf(stderr, "raybundle: %lld %s in %.2f s (%.2f/s); wrote %s%s%s%s%s\n", (long long)stats.iterations,
                      integrator->unitName().c_str(), stats.seconds, double(stats.iterations) / stats.seconds,
-                     output.c_str(), png.empty() ? "" : " and ", png.c_str());
+                     output.c_str(), png.empty() ? "" : " and ", png.c_str(),
+                     checkpointFlags.written() && !checkpointFlags.file().empty() ? " and " : "",
+                     checkpointFlags.written() ? checkpointFlags.file().c_str() : "");
     return 0;
 }
 

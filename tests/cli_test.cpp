@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -308,6 +309,115 @@ TEST_F(CliTest, InterruptStopsBetweenIterationsAndLeavesNoTemporaryFile) {
                 EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
         }
     }
+}
+
+// --checkpoint and --resume: a run cut in two gives the image of one run, bit
+// for bit, with every method; the resumed run needs only the scene, its
+// flags and the budget, and --time counts the checkpoint's time.
+TEST_F(CliTest, ACheckpointedRunResumedGivesTheImageOfOneRun) {
+    const std::string ckpt = (dir / "c.rbck").string();
+    for (const char* method : {"bundle", "path", "light", "lighttrace"}) {
+        const std::string scene = "render cornell --resolution 16x16 -q ";
+        const std::string flags = scene + "--seed 5 --method " + method;
+        const std::string straight = (dir / "straight.exr").string(), half = (dir / "half.exr").string(),
+                          resumed = (dir / "resumed.exr").string(), again = (dir / "again.exr").string();
+        ASSERT_EQ(runCli(flags + " --iterations 6 -o " + straight).exitCode, 0) << method;
+        RunResult first = runCli(flags + " --iterations 3 -o " + half + " --checkpoint " + ckpt);
+        ASSERT_EQ(first.exitCode, 0) << method << ": " << first.err;
+        // The budget spent already (the checkpoint's time is more than 1 ns): no iteration, its image.
+        RunResult spent = runCli(scene + "--resume " + ckpt + " --time 0.000000001 -o " + again);
+        ASSERT_EQ(spent.exitCode, 0) << method << ": " << spent.err;
+        EXPECT_EQ(rb::readImage(again).pixels(), rb::readImage(half).pixels()) << method;
+        RunResult second = runCli(scene + "--resume " + ckpt + " --iterations 6 -o " + resumed + " --checkpoint " + ckpt);
+        ASSERT_EQ(second.exitCode, 0) << method << ": " << second.err;
+        EXPECT_EQ(rb::readImage(resumed).pixels(), rb::readImage(straight).pixels()) << method;
+        EXPECT_NE(rb::readImage(half).pixels(), rb::readImage(straight).pixels()) << method;
+    }
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// SIGTERM with --checkpoint: the image so far, the checkpoint of the same
+// iteration, no temporary; resuming it to N iterations gives the image of an
+// uninterrupted run of N.
+TEST_F(CliTest, SigtermLeavesAValidImageAndCheckpointThatResume) {
+    const std::string out = (dir / "a.exr").string(), ckpt = (dir / "a.rbck").string(), err = (dir / "err.txt").string();
+    const std::string scene = " render cornell --method path --resolution 32x32";
+    const std::string cmd = std::string(RB_CLI_PATH) + scene + " --time 60 --write-every-seconds 0.05 --checkpoint " +
+                            ckpt + " -o " + out + " 2>" + err + " & pid=$!; for i in $(seq 300); do grep -q \"path tracer\" " +
+                            err + " && break; sleep 0.1; done; sleep 0.5; kill -TERM $pid; wait $pid; exit $?";
+    const int status = std::system(("sh -c '" + cmd + "'").c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 143);
+    std::ifstream in(err);
+    const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t at = log.find("interrupted by SIGTERM after ");
+    ASSERT_NE(at, std::string::npos) << log;
+    const long long done = std::stoll(log.substr(at + std::strlen("interrupted by SIGTERM after ")));
+    EXPECT_NE(log.find("spp; wrote " + out + " and " + ckpt), std::string::npos) << log;
+    fs::remove(err);
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    const rb::Film partial = rb::readImage(out);
+    EXPECT_EQ(partial.width(), 32);
+
+    const std::string n = std::to_string(done + 2), resumed = (dir / "r.exr").string(), straight = (dir / "s.exr").string();
+    RunResult r = runCli(scene + " -q --resume " + ckpt + " --iterations " + n + " -o " + resumed);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    ASSERT_EQ(runCli(scene + " -q --iterations " + n + " -o " + straight).exitCode, 0);
+    EXPECT_EQ(rb::readImage(resumed).pixels(), rb::readImage(straight).pixels()) << done << " + 2 spp";
+    // The image written at the signal is the checkpoint's.
+    const std::string spent = (dir / "spent.exr").string();
+    ASSERT_EQ(runCli(scene + " -q --resume " + ckpt + " --time 0.000000001 -o " + spent).exitCode, 0);
+    EXPECT_EQ(rb::readImage(spent).pixels(), partial.pixels());
+}
+
+// A checkpoint that cannot be written (here its name is taken by a folder)
+// is one warning; the render and its image go on without it.
+TEST_F(CliTest, ACheckpointThatCannotBeWrittenIsOneWarningAndTheImageIsWritten) {
+    const fs::path ckpt = dir / "c.rbck";
+    fs::create_directories(ckpt);
+    const std::string out = (dir / "a.exr").string();
+    RunResult r = runCli("render furnace --method path --spp 2 --resolution 8x8 -q --checkpoint " + ckpt.string() +
+                         " -o " + out);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("raybundle: warning: --checkpoint " + ckpt.string() + ": cannot write output: it is a folder; "
+                          "the render goes on without this checkpoint", 0),
+              0u)
+        << r.err;
+    EXPECT_EQ(rb::readImage(out).width(), 8);
+}
+
+TEST_F(CliTest, AResumeFromAnotherSceneOrWithOtherSettingsOrFromABadFileIsRefused) {
+    const std::string ckpt = (dir / "c.rbck").string(), out = " -o " + (dir / "b.exr").string();
+    const std::string first = (dir / "a.exr").string();
+    ASSERT_EQ(runCli("render furnace --method path --spp 2 --resolution 8x8 -q --checkpoint " + ckpt + " -o " + first).exitCode, 0);
+    const std::string resume = " --resume " + ckpt + out;
+    expectInputError("render cornell --resolution 8x8" + resume, {ckpt, "the scene differs from the checkpoint's"});
+    expectInputError("render furnace --resolution 16x16" + resume, {ckpt, "the scene differs"});
+    expectInputError("render furnace --resolution 8x8 --seed 2" + resume, {ckpt, "--seed: 2 differs from the checkpoint's 1"});
+    expectInputError("render furnace --resolution 8x8 --method light" + resume,
+                     {ckpt, "--method: light differs from the checkpoint's path"});
+    expectInputError("render furnace --resolution 8x8 --max-depth 4" + resume, {"--max-depth: 4 differs from the checkpoint's 0"});
+    expectInputError("render furnace --resolution 8x8 --iterations 1" + resume,
+                     {"--iterations: 1 is fewer than the 2 iterations of the checkpoint"});
+
+    std::ifstream in(ckpt, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string cut = write("cut.rbck", bytes.substr(0, bytes.size() / 2));
+    expectInputError("render furnace --resolution 8x8 --resume " + cut + out, {cut, "checkpoint is truncated"});
+    std::string flipped = bytes;
+    flipped[flipped.size() - 5] ^= 0x10;
+    const std::string damaged = write("damaged.rbck", flipped);
+    expectInputError("render furnace --resolution 8x8 --resume " + damaged + out, {damaged, "checkpoint is damaged"});
+    expectInputError("render furnace --resolution 8x8 --resume " + first + out, {first, "not a raybundle checkpoint"});
+    const std::string missing = (dir / "missing.rbck").string();
+    expectInputError("render furnace --resolution 8x8 --resume " + missing + out, {missing, "cannot read checkpoint"});
+    expectInputError("render furnace --resolution 8x8 --checkpoint " + (dir / "c.exr").string() + out,
+                     {"--checkpoint", "must end in .rbck"});
+    expectInputError("render furnace --resolution 8x8 --checkpoint-every-seconds 5" + out,
+                     {"--checkpoint-every-seconds: needs --checkpoint"});
 }
 
 TEST_F(CliTest, PlotNamesAMissingColumnAndWritesOnePolylinePerGroup) {

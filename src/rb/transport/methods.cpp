@@ -158,22 +158,30 @@ std::string describeParameters(const Method& method) {
     return out;
 }
 
-RunParameters resolveRun(ParameterSet given, bool quiet, const std::string& scene) {
-    RunParameters run;
-    run.parameters = std::move(given);
+ParameterSet layerSceneParameters(ParameterSet given, const std::string& scene) {
     ParameterSet fromScene = loadRenderParameters(scene);
     // The budget is one choice: iterations or time given replace the scene's as a whole.
-    if (run.parameters.has("iterations") || run.parameters.has("time")) {
+    if (given.has("iterations") || given.has("time")) {
         fromScene.erase("iterations");
         fromScene.erase("time");
     }
-    run.parameters.addMissing(fromScene);
+    given.addMissing(fromScene);
+    return given;
+}
+
+RunParameters checkRun(ParameterSet parameters, bool quiet) {
+    RunParameters run;
+    run.parameters = std::move(parameters);
     // The loader applies the scene's own patch count (LoadOptions).
     run.parameters.markRead("patches");
     run.settings = applyRunParameters(run.parameters);
     run.settings.quiet = quiet;
     checkParameters(findMethod(run.settings.method), run.parameters);
     return run;
+}
+
+RunParameters resolveRun(ParameterSet given, bool quiet, const std::string& scene) {
+    return checkRun(layerSceneParameters(std::move(given), scene), quiet);
 }
 
 void completeBudget(RunParameters& run) {

@@ -69,6 +69,12 @@ struct RunParameters {
     ParameterSet parameters;
 };
 RunParameters resolveRun(ParameterSet given, bool quiet, const std::string& scene);
+/// The two halves of resolveRun, for a resumed run that adds the
+/// checkpoint's parameters beneath (transport/resume.h): the given values
+/// over the scene's render block, unchecked; then the settings from a set,
+/// every value checked.
+ParameterSet layerSceneParameters(ParameterSet given, const std::string& scene);
+RunParameters checkRun(ParameterSet parameters, bool quiet);
 
 /// A render's budget: the method's default iterations when neither
 /// iterations nor time is set; InputError at burn-in's origin when it would

@@ -2,12 +2,17 @@
 // of the same scene and settings that loads it and runs the rest gives the
 // image of an uninterrupted run bit for bit, and its whole state saves to
 // the same bytes, for every method and every scheme and sequence the
-// iterating methods offer.
+// iterating methods offer. And a resumed run takes the checkpoint's settings
+// and refuses others.
+#include "rb/render/checkpoint.h"
 #include "rb/sampling/sequences.h"
 #include "rb/scene/loader.h"
+#include "rb/scene/scene_hash.h"
 #include "rb/transport/methods.h"
+#include "rb/transport/resume.h"
 
 #include "rb/testing/errors.h"
+#include "rb/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 
@@ -137,6 +142,56 @@ TEST(Resume, AStateOfAnotherSceneOrMethodIsAnInputError) {
     auto path = make(scene("cornell"), {{"method", "path"}});
     StateReader again(saved, "c.rbck");
     EXPECT_NE(inputErrorMessage([&] { path->loadState(again); }).find("where 'image.count' was expected"), std::string::npos);
+}
+
+// The checkpoint file around the state: the settings it records are those
+// of a resumed run that gives none, a budget given replaces its own, and a
+// value given otherwise is refused in one line naming the flag.
+TEST(Resume, TheRunTakesTheCheckpointsSettingsAndRefusesOthers) {
+    test::TempDir dir("resume");
+    const Scene& s = scene("cornell");
+    const std::string file = dir.path("c.rbck");
+    RunParameters first = checkRun(parameters({{"seed", "3"}, {"gather-radius", "1.0"}, {"iterations", "4"}}), true);
+    completeBudget(first);
+    auto integrator = createIntegrator(s, first.settings, first.parameters);
+    for (int i = 0; i < 4; ++i) integrator->iterate(i);
+    writeCheckpoint(file, {sceneHashHex(s), checkpointSettings(first), 4, 1.5}, *integrator);
+
+    const Checkpoint checkpoint(file);
+    EXPECT_EQ(checkpoint.info().iterations, 4);
+    EXPECT_EQ(checkpoint.info().seconds, 1.5);
+    RunParameters same = resolveResumedRun({}, true, "cornell", checkpoint);
+    EXPECT_EQ(same.settings.seed, 3u);
+    EXPECT_EQ(same.settings.iterations, 4);
+    checkResumedScene(s, checkpoint);
+    auto resumed = createIntegrator(s, same.settings, same.parameters);
+    checkpoint.restore(*resumed);
+    EXPECT_EQ(resumed->image().pixels(), integrator->image().pixels());
+
+    RunParameters longer = resolveResumedRun(parameters({{"iterations", "10"}, {"seed", "3"}, {"gather-radius", "1"}}),
+                                             true, "cornell", checkpoint);
+    EXPECT_EQ(longer.settings.iterations, 10);
+    completeBudget(longer);
+    checkResumedBudget(longer, checkpoint);
+    RunParameters timed = resolveResumedRun(parameters({{"time", "60"}}), true, "cornell", checkpoint);
+    EXPECT_EQ(timed.settings.iterations, 0);
+    EXPECT_EQ(timed.settings.timeSeconds, 60);
+
+    EXPECT_EQ(inputErrorMessage([&] { resolveResumedRun(parameters({{"seed", "4"}}), true, "cornell", checkpoint); }),
+              file + ": error: --seed: 4 differs from the checkpoint's 3 (a resumed run keeps the checkpoint's "
+                     "settings; only --iterations and --time may change)");
+    EXPECT_EQ(inputErrorMessage([&] { resolveResumedRun(parameters({{"engine", "painter"}}), true, "cornell", checkpoint); }),
+              file + ": error: --engine: painter differs from the checkpoint's exact (a resumed run keeps the "
+                     "checkpoint's settings; only --iterations and --time may change)");
+    EXPECT_NE(inputErrorMessage([&] { resolveResumedRun(parameters({{"method", "path"}}), true, "cornell", checkpoint); })
+                  .find("--method: path differs from the checkpoint's bundle"),
+              std::string::npos);
+    RunParameters fewer = resolveResumedRun(parameters({{"iterations", "3"}}), true, "cornell", checkpoint);
+    EXPECT_EQ(inputErrorMessage([&] { checkResumedBudget(fewer, checkpoint); }),
+              "error: --iterations: 3 is fewer than the 4 iterations of the checkpoint " + file);
+    EXPECT_NE(inputErrorMessage([&] { checkResumedScene(scene("cornell-glossy"), checkpoint); })
+                  .find(file + ": error: the scene differs from the checkpoint's (scene hash "),
+              std::string::npos);
 }
 
 }  // namespace
