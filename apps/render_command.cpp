@@ -1,15 +1,21 @@
 #include "commands.h"
 
 #include "rb/core/error.h"
+#include "rb/core/version.h"
 #include "rb/image/image_io.h"
+#include "rb/image/provenance.h"
 #include "rb/render/display_server.h"
 #include "rb/render/interrupt.h"
 #include "rb/render/progress.h"
+#include "rb/render/ranks.h"
 #include "rb/render/render_loop.h"
+#include "rb/scene/scene_hash.h"
 #include "rb/transport/resume.h"
 
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -68,8 +74,23 @@ int RenderCommand::run() {
     if (settings.threads > 0)
         threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(settings.threads));
 
-    auto scene = sceneFlags.load(sceneFlags.loadOptionsFor(method));
+    LoadOptions loadOptions = sceneFlags.loadOptionsFor(method);
+    limitMemory(loadOptions, method, run);
+    auto scene = sceneFlags.load(loadOptions);
     if (resumed) checkResumedScene(*scene, *resumed);
+    // After everything every rank checks alike, so that bad input fails
+    // before MPI starts. Rank 0 alone speaks and writes (docs/cluster.md).
+    MpiSession mpi;
+    Ranks& ranks = mpi.ranks();
+    if (launchedByMpirun()) {
+        if (run.parameters.has("rank")) run.parameters.fail("rank", "not under mpirun, where each process is a rank");
+        settings.rank = ranks.rank();
+        settings.quiet = settings.quiet || !ranks.root();
+    }
+    // A checkpoint holds one rank's state so far.
+    if (ranks.size() > 1 && (!checkpointFlags.file().empty() || resumed))
+        throw InputError(std::string(resumed ? "--resume" : "--checkpoint") +
+                         ": not yet under mpirun with more than one rank");
     auto integrator = createIntegrator(*scene, settings, run.parameters);
     if (resumed) resumed->restore(*integrator);
     if (!settings.quiet) {
@@ -77,14 +98,33 @@ int RenderCommand::run() {
                      scene->camera().width(), scene->camera().height());
         std::fprintf(stderr, "raybundle: %s\nraybundle: %s\n", settings.describe().c_str(),
                      integrator->describe().c_str());
+        if (method.estimateMemory)
+            std::fprintf(stderr, "raybundle: memory estimate %s\n",
+                         method.estimateMemory(sceneSize(*scene), run.parameters).describe().c_str());
+        if (ranks.size() > 1) std::fprintf(stderr, "raybundle: %d MPI ranks, one chain each\n", ranks.size());
     }
     const RunCheckpoints state = checkpointFlags.start(resumed ? &*resumed : nullptr, run, *scene, *integrator);
     resumed.reset();  // its copy of the state is loaded
+    // The image's provenance (image/provenance.h): one chain per rank, with
+    // its counts at the last combine; the seconds of a resumed run's
+    // checkpoint included, as in its budget.
+    const std::string sceneHash = sceneHashHex(*scene);
+    const auto started = std::chrono::steady_clock::now();
+    auto provenance = [&] {
+        Provenance p{projectVersion(), settings.method, sceneFlags.scene, sceneHash, invocation,
+                     run.parameters.toJson().dump(),
+                     state.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+                     {}, {}};
+        for (size_t r = 0; r < ranks.combined().size(); ++r)
+            p.chains.push_back({settings.seed, ranks.size() > 1 ? int64_t(r) : settings.rank,
+                                ranks.combined()[r].iterations, ranks.combined()[r].estimates});
+        return p;
+    };
     // The EXR and the PNG appear together or not at all; at the run's end,
     // or a signal's, with the checkpoint of the same iteration.
     auto writeOutputs = [&](const Film* image, const RenderStats* end) {
         AtomicFileSet outputs;
-        if (image) writeExr(output, *image, &outputs);
+        if (image) writeExr(output, *image, &outputs, provenanceAttributes(provenance()));
         if (image && !png.empty()) writePng(png, *image, float(exposure), &outputs);
         if (end) checkpointFlags.stage(*end, outputs);
         outputs.commit();
@@ -100,18 +140,20 @@ int RenderCommand::run() {
     });
     std::function<void(const Film&, int64_t)> sendToDisplay;
     const std::string displayName = std::filesystem::path(output).filename().string();
-    if (app->count("--display-server") > 0 && display.connect(displayServer))
+    if (app->count("--display-server") > 0 && ranks.root() && display.connect(displayServer))
         sendToDisplay = [&](const Film& image, int64_t) { display.send(image, displayName); };
     const InterruptGuard interrupts;
     RenderStats stats = runProgressive(
-        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(&image, nullptr); }, sendToDisplay, 1, state);
-    if (sendToDisplay) sendToDisplay(integrator->image(), stats.iterations);
+        *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(&image, nullptr); }, sendToDisplay, 1,
+        &ranks, state);
+    const Film image = ranks.combine(integrator->image(), {stats.iterations, integrator->estimateCount()});
+    if (!ranks.root()) return stats.signal != 0 ? 128 + stats.signal : 0;
+    if (sendToDisplay) sendToDisplay(image, stats.iterations);
     if (stats.signal != 0) {
         // Stopped between iterations: with progressive output the image so far
         // is as valid as any progressive write; without, no image is written.
         // The checkpoint is, either way.
         const bool progressive = settings.writeEveryIterations > 0 || settings.writeEverySeconds > 0;
-        const Film image = progressive ? integrator->image() : Film();
         writeOutputs(progressive ? &image : nullptr, &stats);
         std::string wrote = progressive ? output : "";
         if (!checkpointFlags.file().empty() && checkpointFlags.written())
@@ -123,13 +165,17 @@ int RenderCommand::run() {
                      integrator->unitName().c_str(), what.c_str());
         return 128 + stats.signal;
     }
-    Film image = integrator->image();
     writeOutputs(&image, &stats);
+    int64_t iterations = 0;  // of all ranks
+    for (const RankCounts& c : ranks.combined()) iterations += c.iterations;
     if (!settings.quiet)
-        std::fprintf(stderr, "raybundle: %lld %s in %.2f s (%.2f/s); wrote %s%s%s%s%s\n", (long long)stats.iterations,
-                     integrator->unitName().c_str(), stats.seconds, double(stats.iterations) / stats.seconds,
-                     output.c_str(), png.empty() ? "" : " and ", png.c_str(),
-                     checkpointFlags.written() && !checkpointFlags.file().empty() ? " and " : "",
+        std::fprintf(stderr, "raybundle: %lld %s%s in %.2f s (%.2f/s); wrote %s%s%s%s%s\n", (long long)iterations,
+                     integrator->unitName().c_str(),
+                     ranks.size() > 1 ? (" on " + std::to_string(ranks.size()) + " ranks (rank 0: " +
+                                         std::to_string(stats.iterations) + ")").c_str()
+                                      : "",
+                     stats.seconds, double(iterations) / stats.seconds, output.c_str(), png.empty() ? "" : " and ",
+                     png.c_str(), checkpointFlags.written() && !checkpointFlags.file().empty() ? " and " : "",
                      checkpointFlags.written() ? checkpointFlags.file().c_str() : "");
     return 0;
 }

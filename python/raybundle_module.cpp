@@ -99,7 +99,9 @@ public:
         const Method& m = findMethod(m_run.settings.method);
         if (m_run.settings.threads > 0)
             m_threads.emplace(tbb::global_control::max_allowed_parallelism, size_t(m_run.settings.threads));
-        m_scene = loadScene(scene, loadOptions(m, resolution, patches));
+        LoadOptions o = loadOptions(m, resolution, patches);
+        limitMemory(o, m, m_run);
+        m_scene = loadScene(scene, o);
         m_warnings = m_scene->warnings();
         m_integrator = createIntegrator(*m_scene, m_run.settings, m_run.parameters);
     }
@@ -136,10 +138,7 @@ public:
     bool finished() const { return m_done > 0 && budgetReached(m_run.settings, m_done, m_elapsed); }
     py::array_t<float> image() const { return toArray(m_integrator->image()); }
     int64_t iterations() const { return m_done; }
-    int64_t estimates() const {
-        const auto sums = m_integrator->imageSums();
-        return sums.empty() ? 0 : sums.front()->count;
-    }
+    int64_t estimates() const { return m_integrator->estimateCount(); }
     double elapsed() const { return m_elapsed; }
     const std::vector<std::string>& warnings() const { return m_warnings; }
     std::string describe() const { return m_integrator->describe(); }

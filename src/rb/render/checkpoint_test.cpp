@@ -38,6 +38,7 @@ public:
         return f;
     }
     std::vector<const ImageSum*> imageSums() const override { return {&m_sum}; }
+    int64_t estimateCount() const override { return m_sum.count; }
     std::string describe() const override { return "counting"; }
     void saveState(StateWriter& out) const override { out.state("sum", m_sum); }
     void loadState(StateReader& in) override { in.state("sum", m_sum); }
@@ -151,6 +152,7 @@ TEST(Checkpoint, TheStateOfAnotherIntegratorIsRefused) {
         void iterate(int64_t) override {}
         Film image() const override { return {}; }
         std::vector<const ImageSum*> imageSums() const override { return {}; }
+        int64_t estimateCount() const override { return 0; }
         std::string describe() const override { return "other"; }
         void loadState(StateReader& in) override { in.value<int64_t>("count"); }
     } other;
@@ -168,19 +170,19 @@ TEST(RenderLoop, AResumedRunStartsAtItsCheckpointAndCountsItsTime) {
     RunCheckpoints state;
     state.done = 4;
     state.seconds = 100;
-    RenderStats stats = runProgressive(it, s, {}, {}, 1, state);
+    RenderStats stats = runProgressive(it, s, {}, {}, 1, nullptr, state);
     EXPECT_EQ(stats.iterations, 10);
     EXPECT_EQ(it.m_sum.count, 10);
     EXPECT_GE(stats.seconds, 100);
     // A budget the checkpoint has already spent: no iteration.
     s.iterations = 10;
     state.done = 10;
-    stats = runProgressive(it, s, {}, {}, 1, state);
+    stats = runProgressive(it, s, {}, {}, 1, nullptr, state);
     EXPECT_EQ(stats.iterations, 10);
     EXPECT_EQ(it.m_sum.count, 10);
     s.iterations = 0;
     s.timeSeconds = 50;  // less than the checkpoint's 100 s
-    stats = runProgressive(it, s, {}, {}, 1, state);
+    stats = runProgressive(it, s, {}, {}, 1, nullptr, state);
     EXPECT_EQ(it.m_sum.count, 10);
 }
 
@@ -197,7 +199,7 @@ TEST(RenderLoop, SavesTheStateAfterIterationsButNotTheLast) {
         saved.push_back(done);
     };
     state.everySeconds = 1e-6;  // less than an iteration's 1 ms
-    runProgressive(it, s, {}, {}, 1, state);
+    runProgressive(it, s, {}, {}, 1, nullptr, state);
     EXPECT_EQ(saved, (std::vector<int64_t>{1, 2, 3, 4}));
 }
 
