@@ -4,6 +4,7 @@
 #include "rb/core/error.h"
 #include "rb/image/image_sum.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <exception>
@@ -95,6 +96,59 @@ Film Ranks::combine(const Film& image, const RankCounts& counts) {
 #else
     RB_CHECK(false);
     return image;
+#endif
+}
+
+#ifdef RB_HAVE_MPI
+namespace {
+
+constexpr int kBytesTag = 15;
+// MPI counts in int: a long message goes in pieces of at most 1 GiB.
+constexpr size_t kPieceBytes = size_t(1) << 30;
+
+void sendBytes(std::span<const uint8_t> bytes, int to) {
+    const uint64_t length = bytes.size();
+    MPI_Send(&length, 1, MPI_UINT64_T, to, kBytesTag, MPI_COMM_WORLD);
+    for (size_t at = 0; at < bytes.size(); at += kPieceBytes)
+        MPI_Send(bytes.data() + at, int(std::min(kPieceBytes, bytes.size() - at)), MPI_BYTE, to, kBytesTag,
+                 MPI_COMM_WORLD);
+}
+
+std::vector<uint8_t> receiveBytes(int from) {
+    uint64_t length = 0;
+    MPI_Recv(&length, 1, MPI_UINT64_T, from, kBytesTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    std::vector<uint8_t> bytes(length);
+    for (size_t at = 0; at < bytes.size(); at += kPieceBytes)
+        MPI_Recv(bytes.data() + at, int(std::min(kPieceBytes, bytes.size() - at)), MPI_BYTE, from, kBytesTag,
+                 MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return bytes;
+}
+
+}  // namespace
+#endif
+
+void Ranks::gather(std::span<const uint8_t> mine, const Receive& receive) {
+    if (m_size == 1) return;
+#ifdef RB_HAVE_MPI
+    if (!root()) return sendBytes(mine, 0);
+    for (int r = 1; r < m_size; ++r) receive(r, receiveBytes(r));
+#else
+    (void)mine;
+    (void)receive;
+    RB_CHECK(false);
+#endif
+}
+
+std::vector<uint8_t> Ranks::scatter(const std::function<std::vector<uint8_t>(int rank)>& part) {
+    if (m_size == 1) return {};
+#ifdef RB_HAVE_MPI
+    if (!root()) return receiveBytes(0);
+    for (int r = 1; r < m_size; ++r) sendBytes(part(r), r);
+    return {};
+#else
+    (void)part;
+    RB_CHECK(false);
+    return {};
 #endif
 }
 

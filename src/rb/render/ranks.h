@@ -9,7 +9,9 @@
 #include "rb/image/film.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace rb {
@@ -72,6 +74,15 @@ public:
     Film combine(const Film& image, const RankCounts& counts);
     /// On rank 0, every rank's counts in the last combine(), in rank order.
     const std::vector<RankCounts>& combined() const { return m_combined; }
+    /// Collective: each rank but 0 sends `mine` to rank 0, where
+    /// `receive(rank, bytes)` takes them in rank order, one at a time, so that
+    /// rank 0 holds one rank's bytes at once (a checkpoint's states,
+    /// render/checkpoint.h). Rank 0's own `mine` is not sent; one rank does nothing.
+    using Receive = std::function<void(int rank, std::span<const uint8_t> bytes)>;
+    void gather(std::span<const uint8_t> mine, const Receive& receive);
+    /// Collective, the other way: rank 0 sends `part(rank)` to each other
+    /// rank, asked in rank order; each returns what it got, rank 0 nothing.
+    std::vector<uint8_t> scatter(const std::function<std::vector<uint8_t>(int rank)>& part);
 
 private:
     friend class MpiSession;
