@@ -23,20 +23,24 @@ void CheckpointFlags::add(CLI::App& app) {
                    "again; --iterations and --time may grow (the time counts every run)");
 }
 
-std::optional<Checkpoint> CheckpointFlags::open() const {
+void CheckpointFlags::check() const {
     requireFinite("--checkpoint-every-seconds", m_everySeconds, 0);
     if (m_app->count("--checkpoint-every-seconds") > 0 && m_file.empty())
         throw InputError("--checkpoint-every-seconds: needs --checkpoint FILE");
     if (m_app->count("--checkpoint") > 0) checkOutputPath("--checkpoint", m_file, ".rbck");
     if (m_app->count("--resume") > 0 && m_resume.empty()) throw InputError("--resume: the file name is empty");
+}
+
+std::optional<Checkpoint> CheckpointFlags::open(Ranks* ranks) const {
     if (m_resume.empty()) return std::nullopt;
-    return std::optional<Checkpoint>(std::in_place, m_resume);
+    return std::optional<Checkpoint>(std::in_place, m_resume, ranks);
 }
 
 RunCheckpoints CheckpointFlags::start(const Checkpoint* resumed, const RunParameters& run, const Scene& scene,
-                                      const Integrator& integrator) {
+                                      const Integrator& integrator, Ranks& ranks) {
     m_run = &run;
     m_integrator = &integrator;
+    m_ranks = &ranks;
     RunCheckpoints state;
     if (resumed) {
         state.done = resumed->info().iterations;
@@ -54,13 +58,14 @@ RunCheckpoints CheckpointFlags::start(const Checkpoint* resumed, const RunParame
     return state;
 }
 
-void CheckpointFlags::stage(const RenderStats& stats, AtomicFileSet& outputs) const {
-    if (!m_file.empty()) save(stats.iterations, stats.seconds, &outputs);
+void CheckpointFlags::stage(const RenderStats& stats, AtomicFileSet* outputs) const {
+    if (!m_file.empty()) save(stats.iterations, stats.seconds, outputs);
 }
 
 void CheckpointFlags::save(int64_t done, double seconds, AtomicFileSet* together) const {
     try {
-        writeCheckpoint(m_file, {m_sceneHash, checkpointSettings(*m_run), done, seconds}, *m_integrator, together);
+        writeCheckpoint(m_file, {m_sceneHash, checkpointSettings(*m_run), done, seconds}, *m_integrator, together,
+                        m_ranks);
         m_written = true;
     } catch (const InputError& e) {
         // Hours of rendering are not lost for want of a checkpoint.

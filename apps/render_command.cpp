@@ -48,7 +48,12 @@ int RenderCommand::run() {
     if (app->count("--spp") > 0 && spp < 1) throw InputError("--spp: must be >= 1, got " + std::to_string(spp));
     if (app->count("--output") > 0 && output.empty()) throw InputError("--output: the file name is empty");
     if (app->count("--display-server") > 0) parseHostPort("--display-server", displayServer);
-    std::optional<Checkpoint> resumed = checkpointFlags.open();
+    checkpointFlags.check();
+    // Under mpirun a resumed run joins MPI first: rank 0 alone reads the
+    // checkpoint and hands each rank its state (docs/cluster.md).
+    std::optional<MpiSession> mpi;
+    if (checkpointFlags.resuming() && launchedByMpirun()) mpi.emplace();
+    std::optional<Checkpoint> resumed = checkpointFlags.open(mpi ? &mpi->ranks() : nullptr);
     ParameterSet commandLine = parameterFlags.given();
     if (spp > 0) {
         const ParameterSpec& iterations = specNamed(runParameters(), "iterations");
@@ -79,18 +84,15 @@ int RenderCommand::run() {
     auto scene = sceneFlags.load(loadOptions);
     if (resumed) checkResumedScene(*scene, *resumed);
     // After everything every rank checks alike, so that bad input fails
-    // before MPI starts. Rank 0 alone speaks and writes (docs/cluster.md).
-    MpiSession mpi;
-    Ranks& ranks = mpi.ranks();
+    // before MPI starts (but for a resumed run's checkpoint, above). Rank 0
+    // alone speaks and writes (docs/cluster.md).
+    if (!mpi) mpi.emplace();
+    Ranks& ranks = mpi->ranks();
     if (launchedByMpirun()) {
         if (run.parameters.has("rank")) run.parameters.fail("rank", "not under mpirun, where each process is a rank");
         settings.rank = ranks.rank();
         settings.quiet = settings.quiet || !ranks.root();
     }
-    // A checkpoint holds one rank's state so far.
-    if (ranks.size() > 1 && (!checkpointFlags.file().empty() || resumed))
-        throw InputError(std::string(resumed ? "--resume" : "--checkpoint") +
-                         ": not yet under mpirun with more than one rank");
     auto integrator = createIntegrator(*scene, settings, run.parameters);
     if (resumed) resumed->restore(*integrator);
     if (!settings.quiet) {
@@ -103,7 +105,7 @@ int RenderCommand::run() {
                          method.estimateMemory(sceneSize(*scene), run.parameters).describe().c_str());
         if (ranks.size() > 1) std::fprintf(stderr, "raybundle: %d MPI ranks, one chain each\n", ranks.size());
     }
-    const RunCheckpoints state = checkpointFlags.start(resumed ? &*resumed : nullptr, run, *scene, *integrator);
+    const RunCheckpoints state = checkpointFlags.start(resumed ? &*resumed : nullptr, run, *scene, *integrator, ranks);
     resumed.reset();  // its copy of the state is loaded
     // The image's provenance (image/provenance.h): one chain per rank, with
     // its counts at the last combine; the seconds of a resumed run's
@@ -126,7 +128,7 @@ int RenderCommand::run() {
         AtomicFileSet outputs;
         if (image) writeExr(output, *image, &outputs, provenanceAttributes(provenance()));
         if (image && !png.empty()) writePng(png, *image, float(exposure), &outputs);
-        if (end) checkpointFlags.stage(*end, outputs);
+        if (end) checkpointFlags.stage(*end, &outputs);
         outputs.commit();
     };
     // Live view: the image after the first iteration, about once a second,
@@ -147,7 +149,10 @@ int RenderCommand::run() {
         *integrator, settings, [&](const Film& image, int64_t) { writeOutputs(&image, nullptr); }, sendToDisplay, 1,
         &ranks, state);
     const Film image = ranks.combine(integrator->image(), {stats.iterations, integrator->estimateCount()});
-    if (!ranks.root()) return stats.signal != 0 ? 128 + stats.signal : 0;
+    if (!ranks.root()) {
+        checkpointFlags.stage(stats, nullptr);  // its state, into rank 0's checkpoint
+        return stats.signal != 0 ? 128 + stats.signal : 0;
+    }
     if (sendToDisplay) sendToDisplay(image, stats.iterations);
     if (stats.signal != 0) {
         // Stopped between iterations: with progressive output the image so far

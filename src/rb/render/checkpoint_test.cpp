@@ -6,6 +6,7 @@
 #include "rb/render/render_loop.h"
 
 #include "rb/core/error.h"
+#include "rb/core/fnv1a.h"
 #include "rb/testing/errors.h"
 #include "rb/testing/temp_dir.h"
 
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -65,6 +67,14 @@ CheckpointInfo sampleInfo() {
     return info;
 }
 
+/// The checkpoint of one iteration at `path`; its bytes.
+std::vector<uint8_t> writeOneIteration(const std::string& path) {
+    CountingIntegrator it;
+    it.iterate(0);
+    writeCheckpoint(path, sampleInfo(), it);
+    return readBytes(path);
+}
+
 TEST(Checkpoint, WhatIsWrittenReadsBack) {
     test::TempDir dir("checkpoint");
     const std::string file = dir.path("a.rbck");
@@ -91,10 +101,8 @@ TEST(Checkpoint, WhatIsWrittenReadsBack) {
 TEST(Checkpoint, EveryTruncationAndEveryDamagedByteIsOneNamedInputError) {
     test::TempDir dir("checkpoint");
     const std::string good = dir.path("good.rbck"), bad = dir.path("bad.rbck");
-    CountingIntegrator it;
-    it.iterate(0);
-    writeCheckpoint(good, sampleInfo(), it);
-    const std::vector<uint8_t> bytes = readBytes(good);
+    const std::vector<uint8_t> bytes = writeOneIteration(good);
+    ASSERT_GT(bytes.size(), 41u);
     const auto openAndRestore = [&] {
         const Checkpoint c(bad);
         CountingIntegrator fresh;
@@ -143,9 +151,7 @@ TEST(Checkpoint, AFileThatIsNoCheckpointIsNamed) {
 TEST(Checkpoint, TheStateOfAnotherIntegratorIsRefused) {
     test::TempDir dir("checkpoint");
     const std::string file = dir.path("a.rbck");
-    CountingIntegrator it;
-    it.iterate(0);
-    writeCheckpoint(file, sampleInfo(), it);
+    writeOneIteration(file);
     const Checkpoint c(file);
     class Other final : public Integrator {
     public:
@@ -159,6 +165,36 @@ TEST(Checkpoint, TheStateOfAnotherIntegratorIsRefused) {
     EXPECT_EQ(inputErrorMessage([&] { c.restore(other); }),
               file + ": error: checkpoint holds the field 'integrator.sum.count' where 'integrator.count' was expected "
                      "(a checkpoint of another method or build)");
+}
+
+/// A one-rank file's record remade as rank `rank`'s of `ranks`, with its
+/// checksum: the records of a file an MPI run writes (ranks.h), without MPI.
+std::vector<uint8_t> recordOf(std::vector<uint8_t> record, uint32_t ranks, uint32_t rank) {
+    std::memcpy(record.data() + 12, &ranks, 4);
+    std::memcpy(record.data() + 16, &rank, 4);
+    Fnv1a sum;
+    sum.bytes(record.data() + 40, record.size() - 40);
+    sum.bytes(record.data() + 8, 24);
+    const uint64_t checksum = sum.result();
+    std::memcpy(record.data() + 32, &checksum, 8);
+    return record;
+}
+
+TEST(Checkpoint, AFileOfSeveralRanksIsRefusedByOneRankAndItsRecordsMustBeInRankOrder) {
+    test::TempDir dir("checkpoint");
+    const std::string two = dir.path("two.rbck");
+    const std::vector<uint8_t> record = writeOneIteration(dir.path("one.rbck"));
+    std::vector<uint8_t> bytes = recordOf(record, 2, 0);
+    const std::vector<uint8_t> second = recordOf(record, 2, 1);
+    bytes.insert(bytes.end(), second.begin(), second.end());
+    writeBytes(two, bytes);
+    EXPECT_EQ(inputErrorMessage([&] { Checkpoint c(two); }),
+              two + ": error: checkpoint of 2 ranks; this run has 1 (resume it with mpirun -np 2)");
+    std::vector<uint8_t> swapped = second;
+    swapped.insert(swapped.end(), second.begin(), second.end());
+    writeBytes(two, swapped);
+    EXPECT_EQ(inputErrorMessage([&] { Checkpoint c(two); }),
+              two + ": error: checkpoint is damaged: the state of rank 0 of 2 is marked rank 1 of 2");
 }
 
 TEST(RenderLoop, AResumedRunStartsAtItsCheckpointAndCountsItsTime) {

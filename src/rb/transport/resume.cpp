@@ -28,10 +28,6 @@ void requireSaved(const ParameterSet& run, const ParameterSpec& spec, const Chec
 
 RunParameters resolveResumedRun(ParameterSet given, bool quiet, const std::string& scene, const Checkpoint& checkpoint) {
     const CheckpointInfo& info = checkpoint.info();
-    if (info.ranks != 1)
-        throw InputError(FileLoc{checkpoint.path()}, "checkpoint of rank " + std::to_string(info.rank) + " of a run of " +
-                                                         std::to_string(info.ranks) +
-                                                         " ranks; this raybundle resumes runs of one rank");
     ParameterSet beneath = info.settings;
     const bool budgetGiven = given.has("iterations") || given.has("time");
     for (const auto& row : runParameters()) {
