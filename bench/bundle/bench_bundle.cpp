@@ -64,7 +64,8 @@ void BM_BundleIteration(benchmark::State& state) {
 
 /// The Cornell box as `raybundle render cornell --resolution 256x256` runs it
 /// (10k patches, its own map resolution, 2 threads). Args: gather (0 line, the
-/// default; 1 patch), eye direct light every K-th iteration.
+/// default; 1 patch), eye direct light every K-th iteration, final gather (0
+/// off; 1 in every iteration, as the default runs from the 1000th estimate on).
 void BM_DefaultCornell256(benchmark::State& state) {
     const Scene& scene = cornell(10000, 256);
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
@@ -72,6 +73,8 @@ void BM_DefaultCornell256(benchmark::State& state) {
     BundleOptions options;
     options.gather = state.range(0) == 0 ? BundleOptions::Gather::Line : BundleOptions::Gather::Patch;
     options.eyeDirectEvery = int(state.range(1));
+    options.finalGather = state.range(2) == 1 ? BundleOptions::FinalGatherMode::On : BundleOptions::FinalGatherMode::Off;
+    options.finalGatherFrom = 0;
     measure(state, scene, settings, options);
 }
 
@@ -89,8 +92,8 @@ void report(benchmark::State& state, const BundleIteration& it, int64_t n) {
 }
 
 BENCHMARK(BM_DefaultCornell256)
-    ->ArgNames({"patchGather", "directEvery"})
-    ->ArgsProduct({{0, 1}, {1, 8}})
+    ->ArgNames({"patchGather", "directEvery", "finalGather"})
+    ->ArgsProduct({{0, 1}, {1, 8}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);

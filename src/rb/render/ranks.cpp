@@ -4,6 +4,7 @@
 #include "rb/core/error.h"
 #include "rb/image/image_sum.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <exception>
@@ -21,8 +22,9 @@ bool launchedByMpirun() { return std::getenv("OMPI_COMM_WORLD_SIZE") || std::get
 // makes no MPI call.
 
 struct Ranks::Round {
-    /// rank 0's time up, the signal, rank 0's write and display, a rank still iterating: MAX over the ranks.
-    int values[5] = {};
+    /// rank 0's time up, the signal, rank 0's write and display, a rank still
+    /// iterating, rank 0's save: MAX over the ranks.
+    int values[6] = {};
     bool open = false;
 #ifdef RB_HAVE_MPI
     MPI_Request request = MPI_REQUEST_NULL;
@@ -33,7 +35,7 @@ Ranks::Ranks() : m_round(std::make_unique<Round>()) {}
 Ranks::~Ranks() = default;
 
 LoopDecision Ranks::agree(const LoopState& mine) {
-    if (m_size == 1) return {mine.iterationsDone || mine.timeUp, mine.signal, mine.write, mine.display};
+    if (m_size == 1) return {mine.iterationsDone || mine.timeUp, mine.signal, mine.write, mine.display, mine.save};
 #ifdef RB_HAVE_MPI
     Round& round = *m_round;
     if (!round.open) {
@@ -42,7 +44,8 @@ LoopDecision Ranks::agree(const LoopState& mine) {
         round.values[2] = root() && mine.write;
         round.values[3] = root() && mine.display;
         round.values[4] = !mine.iterationsDone;
-        MPI_Iallreduce(MPI_IN_PLACE, round.values, 5, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &round.request);
+        round.values[5] = root() && mine.save;
+        MPI_Iallreduce(MPI_IN_PLACE, round.values, 6, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &round.request);
         round.open = true;
         // Looked at after the next iteration, unless there is none to do.
         if (!mine.iterationsDone) return {};
@@ -57,7 +60,7 @@ LoopDecision Ranks::agree(const LoopState& mine) {
     }
     round.open = false;
     const int* v = round.values;
-    return {v[0] != 0 || v[4] == 0, v[1], v[2] != 0, v[3] != 0};
+    return {v[0] != 0 || v[4] == 0, v[1], v[2] != 0, v[3] != 0, v[5] != 0};
 #else
     RB_CHECK(false);
     return {};
@@ -93,6 +96,59 @@ Film Ranks::combine(const Film& image, const RankCounts& counts) {
 #else
     RB_CHECK(false);
     return image;
+#endif
+}
+
+#ifdef RB_HAVE_MPI
+namespace {
+
+constexpr int kBytesTag = 15;
+// MPI counts in int: a long message goes in pieces of at most 1 GiB.
+constexpr size_t kPieceBytes = size_t(1) << 30;
+
+void sendBytes(std::span<const uint8_t> bytes, int to) {
+    const uint64_t length = bytes.size();
+    MPI_Send(&length, 1, MPI_UINT64_T, to, kBytesTag, MPI_COMM_WORLD);
+    for (size_t at = 0; at < bytes.size(); at += kPieceBytes)
+        MPI_Send(bytes.data() + at, int(std::min(kPieceBytes, bytes.size() - at)), MPI_BYTE, to, kBytesTag,
+                 MPI_COMM_WORLD);
+}
+
+std::vector<uint8_t> receiveBytes(int from) {
+    uint64_t length = 0;
+    MPI_Recv(&length, 1, MPI_UINT64_T, from, kBytesTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    std::vector<uint8_t> bytes(length);
+    for (size_t at = 0; at < bytes.size(); at += kPieceBytes)
+        MPI_Recv(bytes.data() + at, int(std::min(kPieceBytes, bytes.size() - at)), MPI_BYTE, from, kBytesTag,
+                 MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return bytes;
+}
+
+}  // namespace
+#endif
+
+void Ranks::gather(std::span<const uint8_t> mine, const Receive& receive) {
+    if (m_size == 1) return;
+#ifdef RB_HAVE_MPI
+    if (!root()) return sendBytes(mine, 0);
+    for (int r = 1; r < m_size; ++r) receive(r, receiveBytes(r));
+#else
+    (void)mine;
+    (void)receive;
+    RB_CHECK(false);
+#endif
+}
+
+std::vector<uint8_t> Ranks::scatter(const std::function<std::vector<uint8_t>(int rank)>& part) {
+    if (m_size == 1) return {};
+#ifdef RB_HAVE_MPI
+    if (!root()) return receiveBytes(0);
+    for (int r = 1; r < m_size; ++r) sendBytes(part(r), r);
+    return {};
+#else
+    (void)part;
+    RB_CHECK(false);
+    return {};
 #endif
 }
 

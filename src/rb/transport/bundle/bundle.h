@@ -64,10 +64,12 @@ struct BundleOptions {
     /// shadow ray where it lands. Its image enters with weight F/(F + n0)
     /// after F passes, the bundle estimate's with the rest, so the image tends
     /// to the final gather's, whose noise is per pixel and whose bias is only
-    /// the patch average of light bounced twice. A pass costs about three
-    /// iterations, and for the first thousand estimates the bundle estimate
-    /// alone gives the lower error per second (docs/experiments.md).
-    bool finalGather = true;
+    /// the patch average of light bounced twice. It lowers the error per
+    /// iteration; per second it pays where a pass is cheap against an
+    /// iteration (few pixels for the map's lines: the room at 64×48), not on
+    /// the Cornell box at 256², where a pass costs three iterations. Auto:
+    /// on where defaultFinalGather() says so (docs/experiments.md).
+    enum class FinalGatherMode { Auto, On, Off } finalGather = FinalGatherMode::Auto;
     int finalGatherFrom = 1000;
     int finalGatherEvery = 1;
     float finalGatherShrink = 300;
@@ -138,9 +140,11 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         numberOption<O>("gather-shrink", &O::gatherShrink, 0, 1e9,
                         "line gather: its correction enters with weight N/(N+n0) after N iterations"),
         numberOption<O>("eye-samples", &O::eyeSamplesPerPixel, 1, 256, "item-buffer samples per pixel"),
-        switchOption<O>("final-gather", &O::finalGather,
-                        "one ray per pixel from its visible point into the bundles' averaged light (on), or the "
-                        "bundle estimate alone (off)"),
+        choiceOption<O>("final-gather", &O::finalGather,
+                        {{"auto", O::FinalGatherMode::Auto}, {"on", O::FinalGatherMode::On},
+                         {"off", O::FinalGatherMode::Off}},
+                        "one ray per pixel from its visible point into the bundles' averaged light (on), the "
+                        "bundle estimate alone (off), or on where a pass is cheap against an iteration (auto)"),
         numberOption<O>("final-gather-from", &O::finalGatherFrom, 0, 1000000000,
                         "final gather: from the N-th estimated iteration on"),
         numberOption<O>("final-gather-every", &O::finalGatherEvery, 1, 1000000,
@@ -177,6 +181,14 @@ int defaultMapResolution(size_t patches);
 /// a sixth of the time: every 8th iteration for the Cornell box at 256², every
 /// iteration for a 64×48 image, whose few pixels are otherwise the noisiest part.
 int defaultGatherEvery(size_t pixels, int mapResolution);
+
+/// finalGather = Auto: on when P ≤ 0.1 N² for P pixels and an N×N map. A pass
+/// costs about 0.29 µs per pixel and an iteration about 36 ns per map line at
+/// 2 threads (bench_bundle, docs/performance.md), so a pass costs about 8 P/N²
+/// iterations: at most 0.8 here. The room at 64×48 (P/N² = 0.016) is on, and
+/// its error at 60 s fell from 2.5% to 1.2%; the Cornell box at 256² (0.41)
+/// is off, where a pass costs three iterations and did not pay.
+bool defaultFinalGather(size_t pixels, int mapResolution);
 
 /// The method's default tessellation for coarsely modelled scenes: a
 /// finite-element method needs patches smaller than the features of the light,

@@ -27,6 +27,11 @@ public:
     }
     Film image() const override { return m_iteration.image(); }
     std::vector<const ImageSum*> imageSums() const override { return m_iteration.imageSums(); }
+    void saveState(StateWriter& out) const override { out.state("iteration", m_iteration); }
+    void loadState(StateReader& in) override {
+        in.state("iteration", m_iteration);
+        m_next = m_iteration.iterations();
+    }
     /// The iterations estimated: after burn-in, and under D-step from the
     /// first walk start on; the eye's direct light and the gather, estimated
     /// in some of them, are averages of their own inside each image.

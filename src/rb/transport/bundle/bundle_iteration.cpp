@@ -73,9 +73,19 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     m_bundleSum = ImageSum(pixels);
     if (m_direct) m_directSum = ImageSum(pixels);
     if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSum = ImageSum(pixels);
-    if (options.finalGather) {
+    if (m_options.finalGather == BundleOptions::FinalGatherMode::Auto)
+        m_options.finalGather = defaultFinalGather(pixels, m_mapResolution) ? BundleOptions::FinalGatherMode::On
+                                                                            : BundleOptions::FinalGatherMode::Off;
+    if (m_options.finalGather == BundleOptions::FinalGatherMode::On) {
         m_finalGather = std::make_unique<FinalGather>(scene, m_geometry, m_direct.get());
         m_finalSum = ImageSum(pixels);
+        // Sized here, so that a checkpoint's fields have their size to match.
+        m_indirect.front.resize(n);
+        m_indirect.back.resize(n);
+        if (options.scheme == BundleOptions::Scheme::DStep) {
+            m_indirect.walkFront.resize(n);
+            m_indirect.walkBack.resize(n);
+        }
     }
     if (options.gatherEvery < 0)
         throw ParameterError("gather-every", "must be >= 0, got " + std::to_string(options.gatherEvery));
@@ -169,6 +179,66 @@ void BundleIteration::step(bool estimateImage) {
     m_d = next;
     m_times.reflection += std::chrono::duration<double>(Clock::now() - t1).count();
     ++m_iterations;
+}
+
+void BundleIteration::saveState(StateWriter& out) const {
+    out.value("iterations", m_iterations);
+    out.value("d", m_d);
+    out.values("L.plus", m_L.plus);
+    out.values("L.minus", m_L.minus);
+    out.values("I.plus", m_I.plus);
+    out.values("I.minus", m_I.minus);
+    out.values("D.plus", m_D.plus);
+    out.values("D.minus", m_D.minus);
+    out.values("direct-average.front", m_directAverage.front);
+    out.values("direct-average.back", m_directAverage.back);
+    out.value("direct-average.count", m_directAverage.count);
+    out.values("semi-average.front", m_average.front);
+    out.values("semi-average.back", m_average.back);
+    out.state("bundle-sum", m_bundleSum);
+    out.state("direct-sum", m_directSum);
+    out.state("gather-sum", m_gatherSum);
+    out.values("indirect-average.front", m_indirect.front);
+    out.values("indirect-average.back", m_indirect.back);
+    out.value("indirect-average.count", m_indirect.count);
+    out.values("indirect-average.walk-front", m_indirect.walkFront);
+    out.values("indirect-average.walk-back", m_indirect.walkBack);
+    out.value("indirect-average.walk-count", m_indirect.walkCount);
+    out.state("final-sum", m_finalSum);
+    out.state("directions", *m_directions);
+    out.state("raster", m_rasterRng);
+}
+
+void BundleIteration::loadState(StateReader& in) {
+    m_iterations = in.value<int64_t>("iterations");
+    if (m_iterations < 0) in.fail("iterations", "is negative");
+    m_d = in.value<Vec3>("d");
+    in.values("L.plus", m_L.plus);
+    in.values("L.minus", m_L.minus);
+    in.values("I.plus", m_I.plus);
+    in.values("I.minus", m_I.minus);
+    // D and the direct average have the patch count with shadow rays (the
+    // constructor's first patchDirect sized them), none without.
+    in.values("D.plus", m_D.plus);
+    in.values("D.minus", m_D.minus);
+    in.values("direct-average.front", m_directAverage.front);
+    in.values("direct-average.back", m_directAverage.back);
+    m_directAverage.count = in.value<int64_t>("direct-average.count");
+    in.values("semi-average.front", m_average.front);
+    in.values("semi-average.back", m_average.back);
+    in.state("bundle-sum", m_bundleSum);
+    in.state("direct-sum", m_directSum);
+    in.state("gather-sum", m_gatherSum);
+    in.values("indirect-average.front", m_indirect.front);
+    in.values("indirect-average.back", m_indirect.back);
+    m_indirect.count = in.value<int64_t>("indirect-average.count");
+    in.values("indirect-average.walk-front", m_indirect.walkFront);
+    in.values("indirect-average.walk-back", m_indirect.walkBack);
+    m_indirect.walkCount = in.value<int64_t>("indirect-average.walk-count");
+    if (m_indirect.count < 0 || m_indirect.walkCount < 0) in.fail("indirect-average.count", "is negative");
+    in.state("final-sum", m_finalSum);
+    in.state("directions", *m_directions);
+    in.state("raster", m_rasterRng);
 }
 
 Film BundleIteration::image() const {

@@ -35,14 +35,16 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     m.add("scene (" + times(patches, "patches", kSceneBytesPerPatch) + ")", patches * kSceneBytesPerPatch);
     double perPatch = kBundleBytesPerPatch;
     if (options.scheme == BundleOptions::Scheme::Semi) perPatch += 24;  // the running average L_n
-    if (options.finalGather) perPatch += 24;                              // IndirectAverage
+    // The final gather's IndirectAverage (counted for Auto too: a bound).
+    const bool finalGather = options.finalGather != BundleOptions::FinalGatherMode::Off;
+    if (finalGather) perPatch += 24;
     m.add("patch state (" + times(patches, "patches", perPatch) + ")", patches * perPatch);
 
     const double pixels = double(size.width) * double(size.height);
     const double samples = double(options.eyeSamplesPerPixel);
     m.add("item buffer (" + times(pixels * samples, "samples", sizeof(ItemSample)) + ")",
           pixels * samples * double(sizeof(ItemSample)));
-    const double perPixel = kBytesPerPixel + (options.finalGather ? 24 : 0);  // the final gather's sums
+    const double perPixel = kBytesPerPixel + (finalGather ? 24 : 0);  // the final gather's sums
     m.add("image (" + times(pixels, "pixels", perPixel) + ")", pixels * perPixel);
 
     const double n = options.mapResolution > 0 ? options.mapResolution : defaultMapResolution(size.patches);

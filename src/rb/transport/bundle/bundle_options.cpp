@@ -34,4 +34,8 @@ int defaultGatherEvery(size_t pixels, int mapResolution) {
     return int(std::clamp(std::ceil(20.0 * double(pixels) / std::max(lines, 1.0)), 1.0, 8.0));
 }
 
+bool defaultFinalGather(size_t pixels, int mapResolution) {
+    return double(pixels) <= 0.1 * double(mapResolution) * double(mapResolution);
+}
+
 }  // namespace rb

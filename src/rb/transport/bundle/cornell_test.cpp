@@ -64,7 +64,7 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
         BundleOptions options;
         options.eyeSamplesPerPixel = cc.eyeSamples;
         options.direct = cc.direct;
-        options.finalGather = cc.finalGather;
+        options.finalGather = cc.finalGather ? BundleOptions::FinalGatherMode::On : BundleOptions::FinalGatherMode::Off;
         options.finalGatherFrom = 0;
         options.finalGatherShrink = 0;
         auto b = makeBundleIntegrator(*scene, settings, options);

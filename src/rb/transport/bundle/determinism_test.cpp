@@ -40,7 +40,7 @@ TEST(Determinism, SameSeedGivesBitIdenticalImagesForAnyThreadCount) {
             o.engine = engine;
             o.eye = eye;
             o.direct = direct;
-            o.finalGather = finalGather;
+            o.finalGather = finalGather ? BundleOptions::FinalGatherMode::On : BundleOptions::FinalGatherMode::Off;
             o.finalGatherFrom = 0;
             Film one = render(*scene, o, 5, 1, 12);
             Film two = render(*scene, o, 5, 2, 12);

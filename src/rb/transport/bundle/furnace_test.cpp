@@ -51,7 +51,7 @@ void checkFurnace(const FurnaceCase& c) {
     options.eyeSamplesPerIteration = c.eyeSamplesPerIteration;
     options.direct = c.direct;
     options.shadowAreaFraction = c.shadowAreaFraction;
-    options.finalGather = c.finalGather;
+    options.finalGather = c.finalGather ? BundleOptions::FinalGatherMode::On : BundleOptions::FinalGatherMode::Off;
     options.finalGatherFrom = 0;
     options.finalGatherShrink = 0;
     BundleIteration it(*scene, settings, options);

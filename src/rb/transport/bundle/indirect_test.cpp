@@ -112,7 +112,7 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
     // average for the first thousands of estimates.
     BundleOptions options;
     options.gatherShrink = 0;
-    options.finalGather = false;
+    options.finalGather = BundleOptions::FinalGatherMode::Off;
     checkEveryBlock(options);
 }
 
@@ -124,7 +124,7 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
 // option not kept) the blocks below it were +2.1% and +2.9% (4.4 and 5.7 σ).
 TEST(IndirectSlow, TheFinalGatherMatchesThePathTracerInEveryBlock) {
     BundleOptions options;
-    options.finalGather = true;
+    options.finalGather = BundleOptions::FinalGatherMode::On;
     options.finalGatherFrom = 0;
     options.finalGatherShrink = 0;
     checkEveryBlock(options);

@@ -170,7 +170,7 @@ TEST(Schemes, TheFinalGatherMatchesTheFurnaceUnderEveryScheme) {
             BundleOptions o = withScheme(s, 5);
             o.direct = shadow ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
             o.shadowAreaFraction = 1.0f;
-            o.finalGather = true;
+            o.finalGather = BundleOptions::FinalGatherMode::On;
             o.finalGatherFrom = 0;
             o.finalGatherShrink = 0;
             test::MeanAndError m = chainsMean(*scene, o, chains, K, M);

@@ -26,6 +26,9 @@ public:
     int64_t estimateCount() const override { return m_image.count; }
     std::string unitName() const override { return "spp"; }
     std::string describe() const override;
+    /// The sums and the ray count: iteration i draws from streams of (seed, i) alone.
+    void saveState(StateWriter& out) const override;
+    void loadState(StateReader& in) override;
 
     /// Iterations (samples per pixel) folded into the image so far.
     int64_t samplesPerPixel() const { return m_image.count; }
