@@ -89,7 +89,14 @@ TEST(Furnace, BundleTransferMatchesLeOverOneMinusRho) {
     for (auto engine : {BundleOptions::Engine::Exact, BundleOptions::Engine::Painter})
         for (bool twoWay : {true, false}) {
             checkFurnace({0.5f, 0.5f, engine, twoWay});
-            checkFurnace({0.8f, 0.2f, engine, twoWay});
+            // One one-way iteration multiplies a furnace patch's radiance by
+            // 4ρ|cos θ| for half the directions and 0 for the rest: second
+            // moment 8ρ²/3, above 1 from ρ = √(3/8) ≈ 0.61, where the chain's
+            // variance is infinite and a batch standard error estimates
+            // nothing (two-way: 4ρ²/3, up to 0.87; docs/algorithms.md). So
+            // one-way's high-albedo case is ρ = 0.55, two-way's 0.8.
+            if (twoWay) checkFurnace({0.8f, 0.2f, engine, twoWay});
+            else checkFurnace({0.55f, 0.45f, engine, twoWay});
         }
 }
 
