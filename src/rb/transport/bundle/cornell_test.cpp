@@ -46,6 +46,7 @@ struct CompareCase {
     int bundleIterations = kBundleIterations;
     int eyeSamples = kEyeSamples;
     bool finalGather = false;  ///< the final gather alone (final_gather.h)
+    bool twoWay = true;
 };
 
 /// Returns the relative L1 and the largest |relative wall-mean difference|.
@@ -65,6 +66,7 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
         options.eyeSamplesPerPixel = cc.eyeSamples;
         options.direct = cc.direct;
         options.finalGather = cc.finalGather ? BundleOptions::FinalGatherMode::On : BundleOptions::FinalGatherMode::Off;
+        options.twoWay = cc.twoWay;
         options.finalGatherFrom = 0;
         options.finalGatherShrink = 0;
         auto b = makeBundleIntegrator(*scene, settings, options);
@@ -83,7 +85,7 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
     Film b = test::average(bundle, 0, kChains), p = test::average(path, 0, kChains);
     if (const char* dir = std::getenv("RB_TEST_OUTPUT")) {
         std::string tag = std::string(cc.direct == BundleOptions::Direct::Shadow ? "-shadow" : "") +
-                          (cc.finalGather ? "-final" : "");
+                          (cc.finalGather ? "-final" : "") + (cc.twoWay ? "" : "-oneway");
         writeExr(std::string(dir) + "/" + sceneName + "-bundle" + tag + ".exr", b);
         writeExr(std::string(dir) + "/" + sceneName + "-path.exr", p);
     }
@@ -97,9 +99,9 @@ std::pair<double, double> compareWithPathTracer(const std::string& sceneName, co
     double noiseP = compareImages(test::average(path, 0, half), test::average(path, half, kChains)).relativeL1;
     double l1 = compareImages(b, p).relativeL1;
     double l1Bound = 0.5 * noiseB + 0.5 * noiseP;
-    std::printf("%s direct=%s%s: %zu patches; bundle %d×%d iterations (%.1f s), path %d×%d spp (%.1f s)\n",
+    std::printf("%s direct=%s%s%s: %zu patches; bundle %d×%d iterations (%.1f s), path %d×%d spp (%.1f s)\n",
                 sceneName.c_str(), cc.direct == BundleOptions::Direct::Shadow ? "shadow" : "bundle",
-                cc.finalGather ? " final-gather" : "",
+                cc.finalGather ? " final-gather" : "", cc.twoWay ? "" : " one-way",
                 scene->patches().size(), kChains, bundleIterations, std::chrono::duration<double>(t1 - t0).count(),
                 kChains, kPathSpp, std::chrono::duration<double>(t2 - t1).count());
     std::printf("  relative L1 %.4f (noise-only expectation ≤ %.4f: bundle %.4f, path %.4f)\n", l1, l1Bound,
@@ -170,6 +172,19 @@ TEST(CornellSlow, FinalGatherMatchesPathTracerOnGlossyBox) {
                                                                kEyeSamples, true});
     EXPECT_LE(l1, 0.05);
     EXPECT_LE(wall, 0.02);
+}
+
+// One-way transfer (w = 4π, light along +d only) outside the furnace: the
+// noise-derived criteria of the tests above, whose wall criterion (4.5 σ of
+// the chains' spread) fails a wrong weight or a lost side; its noise is
+// larger than two-way's, so no fixed target. Measured: worst wall −2.4%
+// (2.6 σ); 4.5 σ is 2–12% of the walls' means (ceiling the widest), where
+// the two-way weight 2π would take about a third of the indirect light.
+TEST(CornellSlow, OneWayTransferMatchesPathTracerOnTessellatedBox) {
+    CompareCase oneWay{BundleOptions::Direct::Shadow, kShadowIterations};
+    oneWay.twoWay = false;
+    auto [l1, wall] = compareWithPathTracer("cornell", oneWay);
+    std::printf("  one-way: relative L1 %.4f, worst wall %.2f%%\n", l1, 100 * wall);
 }
 
 }  // namespace

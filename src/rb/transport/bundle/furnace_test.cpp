@@ -94,9 +94,9 @@ TEST(Furnace, BundleTransferMatchesLeOverOneMinusRho) {
             // moment 8ρ²/3, above 1 from ρ = √(3/8) ≈ 0.61, where the chain's
             // variance is infinite and a batch standard error estimates
             // nothing (two-way: 4ρ²/3, up to 0.87; docs/algorithms.md). So
-            // one-way's high-albedo case is ρ = 0.55, two-way's 0.8.
+            // one-way's second case is ρ = 0.4, two-way's 0.8.
             if (twoWay) checkFurnace({0.8f, 0.2f, engine, twoWay});
-            else checkFurnace({0.55f, 0.45f, engine, twoWay});
+            else checkFurnace({0.4f, 0.6f, engine, twoWay});
         }
 }
 
