@@ -80,12 +80,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
         m_finalGather = std::make_unique<FinalGather>(scene, m_geometry, m_direct.get());
         m_finalSum = ImageSum(pixels);
         // Sized here, so that a checkpoint's fields have their size to match.
-        m_indirect.front.resize(n);
-        m_indirect.back.resize(n);
-        if (options.scheme == BundleOptions::Scheme::DStep) {
-            m_indirect.walkFront.resize(n);
-            m_indirect.walkBack.resize(n);
-        }
+        m_indirect.resize(n, options.scheme == BundleOptions::Scheme::DStep ? options.walkLength : 1);
     }
     if (options.gatherEvery < 0)
         throw ParameterError("gather-every", "must be >= 0, got " + std::to_string(options.gatherEvery));

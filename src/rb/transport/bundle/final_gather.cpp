@@ -1,5 +1,6 @@
 #include "rb/transport/bundle/final_gather.h"
 
+#include "rb/core/check.h"
 #include "rb/core/frame.h"
 #include "rb/geometry/ray_caster.h"
 #include "rb/transport/bundle/visibility_engine.h"
@@ -21,13 +22,8 @@ constexpr int kRouletteDepth = 3;
 void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight,
                           bool twoWay, int walkLength) {
     const size_t n = geometry.size();
-    front.resize(n);
-    back.resize(n);
     const bool walks = walkLength > 1;
-    if (walks) {
-        walkFront.resize(n);
-        walkBack.resize(n);
-    }
+    RB_CHECK(front.size() == n && back.size() == n && (!walks || walkFront.size() == n));
     std::vector<Rgb>& toFrontSums = walks ? walkFront : front;
     std::vector<Rgb>& toBackSums = walks ? walkBack : back;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
@@ -57,6 +53,13 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
     walkCount = 0;
 }
 
+void IndirectAverage::resize(size_t patches, int walkLength) {
+    front.assign(patches, Rgb());
+    back.assign(patches, Rgb());
+    walkFront.assign(walkLength > 1 ? patches : 0, Rgb());
+    walkBack.assign(walkLength > 1 ? patches : 0, Rgb());
+}
+
 Rgb IndirectAverage::mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const {
     if (count == 0) return {};
     const Rgb& sum = dot(toward, geometry.frames[patch].n) > 0 ? front[patch] : back[patch];
@@ -69,8 +72,7 @@ FinalGather::FinalGather(const Scene& scene, const PatchGeometry& geometry, cons
 Rgb FinalGather::estimate(const ItemSample& s, const IndirectAverage& cache, Vec3 uFirst, Rng& rng) const {
     if (s.patch == kNoPatch) return m_scene.environment();
     const BundleMaterial* m = &m_geometry.materials[m_geometry.material[s.patch]];
-    // Emission is one-sided about the geometric normal, as in the bundle estimate.
-    Rgb L = !m->emission.isBlack() && dot(s.toEye, m_geometry.frames[s.patch].n) > 0 ? m->emission : Rgb();
+    Rgb L = m_scene.emitted(s.patch, s.toEye);
     const Patch* patch = &m_scene.patch(s.patch);
     Vec3 p = patch->point(s.bary), ns = s.normal, toPrev = s.toEye;
     Rgb beta(1.0f);

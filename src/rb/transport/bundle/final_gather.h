@@ -49,6 +49,9 @@ struct IndirectAverage {
     /// holds only bounce k + 1, so a mean read in the middle of a walk would
     /// over-weigh the first bounces: the walk's iterations are held apart and
     /// enter the mean together when it is complete.
+    /// Zero sums for `patches` patches (and the walk's, with walks of D > 1);
+    /// add() expects them sized.
+    void resize(size_t patches, int walkLength);
     void add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay,
              int walkLength = 1);
     /// Ē on the side of patch i that `toward` points out of (black before the first add).
