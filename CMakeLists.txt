@@ -61,6 +61,10 @@ if(RB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # What the slow, Python and MPI tests run (labels slow|python|mpi), so the
+  # optimized stage of scripts/test.sh builds only those; every other test
+  # runs in the sanitizer build, which compiles everything.
+  add_custom_target(rb_slow_suite)
 endif()
 
 if(RB_BUILD_PYTHON)

@@ -11,24 +11,12 @@
 
 namespace rb::cli {
 
-void CheckpointFlags::add(CLI::App& app) {
-    m_app = &app;
-    app.add_option("--checkpoint", m_file,
-                   "Save the render's state to FILE.rbck every --checkpoint-every-seconds, on SIGINT/SIGTERM and at "
-                   "the end, for --resume");
-    app.add_option("--checkpoint-every-seconds", m_everySeconds,
-                   "Seconds between checkpoints (0: only on a signal and at the end) [default 300]");
-    app.add_option("--resume", m_resume,
-                   "Continue the render saved in a checkpoint FILE with its settings; give the scene and its flags "
-                   "again; --iterations and --time may grow (the time counts every run)");
-}
-
 void CheckpointFlags::check() const {
     requireFinite("--checkpoint-every-seconds", m_everySeconds, 0);
-    if (m_app->count("--checkpoint-every-seconds") > 0 && m_file.empty())
+    if (flagGiven(m_app, "--checkpoint-every-seconds") && m_file.empty())
         throw InputError("--checkpoint-every-seconds: needs --checkpoint FILE");
-    if (m_app->count("--checkpoint") > 0) checkOutputPath("--checkpoint", m_file, ".rbck");
-    if (m_app->count("--resume") > 0 && m_resume.empty()) throw InputError("--resume: the file name is empty");
+    if (flagGiven(m_app, "--checkpoint")) checkOutputPath("--checkpoint", m_file, ".rbck");
+    if (flagGiven(m_app, "--resume") && m_resume.empty()) throw InputError("--resume: the file name is empty");
 }
 
 std::optional<Checkpoint> CheckpointFlags::open(Ranks* ranks) const {

@@ -7,10 +7,12 @@
 #include "rb/render/render_loop.h"
 #include "rb/transport/methods.h"
 
-#include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace rb::cli {
 

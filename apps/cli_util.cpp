@@ -27,24 +27,6 @@ void checkOutputPath(const std::string& flag, const std::string& path, const std
         throw InputError(FileLoc{path}, flag + ": cannot write output: folder '" + dir.string() + "' is not writable");
 }
 
-namespace {
-std::string builtinList() { return joined(builtinSceneNames()); }
-}  // namespace
-
-void SceneFlags::add(CLI::App& app) {
-    m_app = &app;
-    app.add_option("scene", scene, "A built-in scene (" + builtinList() + "; parameters as "
-                                   "furnace:albedo=0.5,emission=0.5), or a " + sceneFormatList() + " file")
-        ->required();
-    app.add_option("--resolution", resolution, "Image size WxH, overriding the camera's");
-    app.add_option("--patches", patches, "Subdivide uniformly to about N patches");
-    app.add_option("--max-edge", maxEdge, "Subdivide until no patch edge is longer than this (scene units)");
-    app.add_option("--max-edge-fraction", maxEdgeFraction,
-                   "Cap patch edges at this fraction of the scene's bounding diameter unless --max-edge is given "
-                   "(bundle default 1/16; 0 = off)");
-    app.add_option("--split-contacts", splitContacts,
-                   "bundle: cut patches where they run under another object (on, default) or keep them whole (off)");
-}
 
 void requireFinite(const std::string& flag, double value, double lo) {
     if (!std::isfinite(value) || value < lo) {
@@ -99,7 +81,7 @@ LoadOptions SceneFlags::loadOptions() const {
 LoadOptions SceneFlags::loadOptionsFor(const Method& method) const {
     LoadOptions o = loadOptions();
     if (method.prepareScene) method.prepareScene(o, /*edgeFractionGiven=*/maxEdgeFraction >= 0);
-    if (m_app && m_app->count("--split-contacts") > 0) o.splitContacts = splitContacts;
+    if (flagGiven(m_app, "--split-contacts")) o.splitContacts = splitContacts;
     return o;
 }
 
@@ -113,54 +95,10 @@ void printWarnings(const std::vector<std::string>& warnings) {
     for (const std::string& w : warnings) std::fprintf(stderr, "raybundle: %s\n", w.c_str());
 }
 
-void ParameterFlags::add(CLI::App& app) {
-    m_app = &app;
-    // One flag per name: the run's, then each method's, in table order; a
-    // parameter several methods share (scheme, sequence) says so in its help.
-    std::vector<std::string> order;
-    struct Flag {
-        ParameterSpec spec;
-        std::vector<std::string> owners;
-        std::set<std::string> defaults;
-    };
-    std::map<std::string, Flag> flags;
-    for (const auto& row : runParameters()) {
-        order.push_back(row.spec.name);
-        flags[row.spec.name] = {row.spec, {}, {row.spec.defaultText}};
-    }
-    for (const Method& m : methods())
-        for (const ParameterSpec& spec : m.parameters) {
-            auto [it, fresh] = flags.try_emplace(spec.name, Flag{spec, {}, {}});
-            if (fresh) order.push_back(spec.name);
-            it->second.owners.push_back(m.name);
-            it->second.defaults.insert(spec.defaultText);
-        }
-    for (const std::string& name : order) {
-        const Flag& f = flags.at(name);
-        std::string help = joined(f.owners);
-        help += (help.empty() ? "" : ": ") + f.spec.doc;
-        // One default where the methods agree (--sequence's differ: see --help-method).
-        if (f.defaults.size() == 1) help += " [default " + *f.defaults.begin() + "]";
-        app.add_option("--" + name, m_text[name], help)->type_name(f.spec.valueName());
-    }
-    app.add_flag("-q,--quiet", quiet, "No progress or log lines on stderr");
-    app.add_option_function<std::string>(
-        "--help-method",
-        [](const std::string& name) {
-            try {
-                std::fputs(describeParameters(findMethod(name)).c_str(), stdout);
-            } catch (const ParameterError& e) {
-                throw InputError("--help-method: " + e.problem());
-            }
-            throw CLI::Success();
-        },
-        "List a method's parameters and their defaults, and exit");
-}
-
 ParameterSet ParameterFlags::given() const {
     ParameterSet set;
     for (const auto& [name, text] : m_text)
-        if (m_app->count("--" + name) > 0) set.set(name, text, ParameterOrigin::commandLine());
+        if (flagGiven(m_app, "--" + name)) set.set(name, text, ParameterOrigin::commandLine());
     return set;
 }
 

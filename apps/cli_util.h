@@ -5,10 +5,12 @@
 #include "rb/scene/loader.h"
 #include "rb/transport/methods.h"
 
-#include <CLI/CLI.hpp>
-
 #include <map>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace rb::cli {
 
@@ -48,6 +50,9 @@ private:
     std::map<std::string, std::string> m_text;  ///< name -> the flag's text (stable addresses for CLI11)
 };
 
+
+/// Whether `flag` ("--name") was on the command line of `app` (false without an app).
+bool flagGiven(const CLI::App* app, const std::string& flag);
 
 /// A scene reader's warnings on stderr, one "raybundle: " line each.
 void printWarnings(const std::vector<std::string>& warnings);

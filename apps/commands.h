@@ -1,11 +1,10 @@
 #pragma once
-// The CLI's subcommands. Each registers its flags in the constructor and does
+// The CLI's subcommands. Each registers its flags in its constructor (all in
+// command_line.cpp, the one file that compiles CLI11) and does
 // its work in run(), which may throw rb::InputError (exit code 2).
 
 #include "checkpoint_flags.h"
 #include "cli_util.h"
-
-#include <CLI/CLI.hpp>
 
 namespace rb::cli {
 

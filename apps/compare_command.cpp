@@ -12,22 +12,6 @@
 
 namespace rb::cli {
 
-CompareCommand::CompareCommand(CLI::App& parent) {
-    app = parent.add_subcommand("compare", "Error of image A against reference B (EXR, PFM, PNG or Radiance HDR); "
-                                           "see docs/compare.md");
-    app->add_option("A", test, "Image to judge")->required();
-    app->add_option("B", reference, "Reference image")->required();
-    app->add_option("--blocks", blocks, "Also the signed relative error of every NxN-pixel block: the worst one, "
-                                        "and how many are off by more than 1% and 2%");
-    CLI::Option* image = app->add_option("--error-image", errorImage,
-                                         "Write the per-pixel relative error (A-B)/max(|B|, eps) to this EXR, "
-                                         "eps = 0.01 x the mean of |B|");
-    app->add_option("--error", errorMode, "The error image's values: absolute (default) or signed")
-        ->check(CLI::IsMember({"absolute", "signed"}))
-        ->needs(image);
-    app->add_flag("--json", json, "Print the results as one JSON object on stdout instead of text");
-}
-
 int CompareCommand::run() {
     if (blocks < 0) throw InputError("--blocks: must be >= 1, got " + std::to_string(blocks));
     if (!errorImage.empty() && (errorImage.size() < 4 || errorImage.compare(errorImage.size() - 4, 4, ".exr") != 0))

@@ -35,22 +35,6 @@ std::vector<std::string> splitList(const std::string& list) {
 }
 }  // namespace
 
-ConvergeCommand::ConvergeCommand(CLI::App& parent) {
-    app = parent.add_subcommand("converge", "Relative L1 error against iterations for several sequences of "
-                                            "randomization points (the paper's Figure 7) or iteration schemes, with "
-                                            "--method bundle or light: writes PREFIX.csv and PREFIX.svg");
-    sceneFlags.add(*app);
-    parameterFlags.add(*app);
-    app->add_option("--sequences", sequences, "Comma-separated: pcg, rand, drand48, halton, hammersley, pin, "
-                                              "sobol-owen, halton-cp");
-    app->add_option("--schemes", schemes, "Comma-separated iteration schemes to compare (normal, semi, dstep): "
-                                          "one curve per sequence and scheme, labelled SEQUENCE/SCHEME (dstep: SEQUENCE/dstep:D)");
-    app->add_option("--reference", reference, "Reference EXR; default: a long pcg run (see --reference-iterations)");
-    app->add_option("--reference-iterations", referenceIterations,
-                    "Iterations of the reference run made without --reference (default 16 x --iterations)");
-    app->add_option("-o,--output", prefix, "Output prefix: writes PREFIX.csv and PREFIX.svg");
-}
-
 int ConvergeCommand::run() {
     ParameterSet commandLine = parameterFlags.given();
     if (commandLine.has("sequence")) throw InputError("--sequence: converge compares a list, give it as --sequences");

@@ -4,12 +4,6 @@
 
 namespace rb::cli {
 
-ConvertCommand::ConvertCommand(CLI::App& parent) {
-    app = parent.add_subcommand("convert", "Write any scene raybundle reads as a JSON scene (docs/scene-format.md)");
-    app->add_option("scene", scene, "built-in scene name or scene file (any format)")->required();
-    app->add_option("output", output, "the JSON scene to write")->required();
-}
-
 int ConvertCommand::run() {
     checkOutputPath("output", output, ".json");
     std::vector<std::string> warnings;

@@ -33,12 +33,6 @@ int describeImage(const std::string& path) {
 }
 }  // namespace
 
-InfoCommand::InfoCommand(CLI::App& parent) {
-    app = parent.add_subcommand("info", "Print patches, triangles, bounds, materials and emitted power; of an EXR "
-                                        "image, its size and how raybundle made it");
-    sceneFlags.add(*app);
-}
-
 int InfoCommand::run() {
     if (std::filesystem::path(sceneFlags.scene).extension() == ".exr") return describeImage(sceneFlags.scene);
     // As modelled, like --patches: the render's log line names what a method refines to.

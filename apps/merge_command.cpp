@@ -8,15 +8,6 @@
 
 namespace rb::cli {
 
-MergeCommand::MergeCommand(CLI::App& parent) {
-    app = parent.add_subcommand("merge", "Combine independent runs of one render (MPI ranks, --rank pieces, other "
-                                         "seeds) into one EXR, weighted by their estimate counts; docs/cluster.md");
-    app->add_option("images", inputs, "EXR images raybundle render wrote, of the same scene, method and parameters")
-        ->required();
-    app->add_option("-o,--output", output, "The merged EXR")->required();
-    app->add_flag("-q,--quiet", quiet, "No summary line on stderr");
-}
-
 int MergeCommand::run() {
     if (output.empty()) throw InputError("--output: the file name is empty");
     checkOutputPath("--output", output, ".exr");

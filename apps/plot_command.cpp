@@ -26,16 +26,6 @@ size_t columnIndex(const std::vector<std::string>& header, const std::string& na
 }
 }  // namespace
 
-PlotCommand::PlotCommand(CLI::App& parent) {
-    app = parent.add_subcommand("plot", "Log-log SVG plot of a CSV (one line per value of the group column)");
-    app->add_option("csv", csv, "CSV file with a header row")->required();
-    app->add_option("--x", xColumn, "Column for the x axis");
-    app->add_option("--y", yColumn, "Column for the y axis");
-    app->add_option("--group", groupColumn, "Column whose values name the lines");
-    app->add_option("--title", title, "Plot title");
-    app->add_option("-o,--output", output, "Output SVG")->required();
-}
-
 int PlotCommand::run() {
     std::ifstream in(csv);
     if (!in) throw InputError(FileLoc{csv}, "cannot open the file");

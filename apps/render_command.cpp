@@ -25,29 +25,14 @@
 
 namespace rb::cli {
 
-RenderCommand::RenderCommand(CLI::App& parent) {
-    app = parent.add_subcommand("render", "Render a scene to EXR (and PNG)");
-    sceneFlags.add(*app);
-    parameterFlags.add(*app);
-    app->add_option("--spp", spp, "Samples per pixel; the same as --iterations");
-    app->add_option("--write-every", writeEveryIterations, "Also write the image every K iterations");
-    app->add_option("--write-every-seconds", writeEverySeconds, "Also write the image every S seconds");
-    app->add_option("-o,--output", output, "Output EXR (linear); default <scene>-<method>.exr");
-    app->add_option("--png", png, "Also write an sRGB PNG");
-    app->add_option("--exposure", exposure, "PNG exposure in stops");
-    app->add_option("--display-server", displayServer,
-                    "Show the image in the tev viewer at HOST:PORT as it renders (tev listens on 127.0.0.1:14158)");
-    checkpointFlags.add(*app);
-}
-
 int RenderCommand::run() {
     // Validate every flag before loading anything.
     requireFinite("--exposure", exposure, -64);
     requireFinite("--write-every-seconds", writeEverySeconds, 0);
     if (writeEveryIterations < 0) throw InputError("--write-every: must be >= 0");
-    if (app->count("--spp") > 0 && spp < 1) throw InputError("--spp: must be >= 1, got " + std::to_string(spp));
-    if (app->count("--output") > 0 && output.empty()) throw InputError("--output: the file name is empty");
-    if (app->count("--display-server") > 0) parseHostPort("--display-server", displayServer);
+    if (flagGiven(app, "--spp") && spp < 1) throw InputError("--spp: must be >= 1, got " + std::to_string(spp));
+    if (flagGiven(app, "--output") && output.empty()) throw InputError("--output: the file name is empty");
+    if (flagGiven(app, "--display-server")) parseHostPort("--display-server", displayServer);
     checkpointFlags.check();
     // Under mpirun a resumed run joins MPI first: rank 0 alone reads the
     // checkpoint and hands each rank its state (docs/cluster.md).
@@ -142,7 +127,7 @@ int RenderCommand::run() {
     });
     std::function<void(const Film&, int64_t)> sendToDisplay;
     const std::string displayName = std::filesystem::path(output).filename().string();
-    if (app->count("--display-server") > 0 && ranks.root() && display.connect(displayServer))
+    if (flagGiven(app, "--display-server") && ranks.root() && display.connect(displayServer))
         sendToDisplay = [&](const Film& image, int64_t) { display.send(image, displayName); };
     const InterruptGuard interrupts;
     RenderStats stats = runProgressive(

@@ -19,5 +19,8 @@ function(rb_module)
     target_link_libraries(${target}_tests PRIVATE ${target} ${M_TEST_DEPS} rb_warnings GTest::gtest_main)
     gtest_discover_tests(${target}_tests PROPERTIES LABELS "${M_TEST_LABELS}" DISCOVERY_TIMEOUT 60
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    if(M_TEST_LABELS MATCHES "slow|python|mpi")
+      add_dependencies(rb_slow_suite ${target}_tests)
+    endif()
   endif()
 endfunction()

@@ -13,4 +13,5 @@ if(RB_BUILD_TESTS)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES LABELS "unit;python"
     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:raybundle_python>;RB_CLI=$<TARGET_FILE:raybundle>;RB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_dependencies(rb_slow_suite raybundle_python raybundle)
 endif()

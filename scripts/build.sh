@@ -2,7 +2,8 @@
 # Configures and builds one configuration into build/<config>:
 #   release (default): optimized, warnings are errors
 #   asan:              clang-15 with AddressSanitizer + UndefinedBehaviorSanitizer,
-#                      -O1 -g1 (line tables: reports keep file:line), the tests, and
+#                      -O1 -g1 (line tables: reports keep file:line), the tests, the
+#                      benchmarks (compiled, not run: timings under ASan mean nothing), and
 #                      the libFuzzer programs of the scene readers (fuzz_*, which
 #                      scripts/fuzz.sh runs; the code is instrumented for them).
 #                      clang compiles this configuration about 1.8x faster than GCC.
@@ -14,7 +15,7 @@ shift || true
 case "$config" in
   release) flags=(-DCMAKE_BUILD_TYPE=Release -DRB_WERROR=ON) ;;
   # No Python module under the sanitizers: the interpreter would need libasan preloaded.
-  asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB_WERROR=ON -DRB_SANITIZE=ON -DRB_FUZZ=ON -DRB_BUILD_BENCH=OFF
+  asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB_WERROR=ON -DRB_SANITIZE=ON -DRB_FUZZ=ON -DRB_BUILD_BENCH=ON
                   -DRB_BUILD_PYTHON=OFF -DCMAKE_CXX_COMPILER=clang++-15 "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1") ;;
   *) echo "build.sh: unknown configuration '$config' (release, asan)" >&2; exit 2 ;;
 esac

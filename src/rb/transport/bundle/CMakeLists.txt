@@ -35,4 +35,5 @@ if(RB_BUILD_TESTS)
   target_link_libraries(rb_bundle_slow_tests PRIVATE rb_bundle rb_path_tracer rb_warnings GTest::gtest_main)
   gtest_discover_tests(rb_bundle_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_dependencies(rb_slow_suite rb_bundle_slow_tests)
 endif()
