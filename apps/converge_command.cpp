@@ -3,6 +3,7 @@
 #include "rb/core/error.h"
 #include "rb/experiments/convergence.h"
 #include "rb/image/image_io.h"
+#include "rb/render/interrupt.h"
 #include "rb/render/render_loop.h"
 #include "rb/sampling/sequences.h"
 #include "rb/transport/bundle/bundle.h"
@@ -11,6 +12,7 @@
 
 #include <tbb/global_control.h>
 
+#include <csignal>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -103,6 +105,14 @@ int ConvergeCommand::run() {
             }
         }
 
+    // SIGINT or SIGTERM stops the runs between iterations and writes nothing
+    // more: an experiment cut short has no complete curve to show.
+    const InterruptGuard interrupts;
+    auto interrupted = [&](int signal, const char* during) {
+        std::fprintf(stderr, "raybundle: interrupted by %s during %s; nothing more written\n",
+                     signal == SIGINT ? "SIGINT" : "SIGTERM", during);
+        return 128 + signal;
+    };
     Film ref;
     if (!reference.empty()) {
         ref = readImage(reference);
@@ -124,6 +134,7 @@ int ConvergeCommand::run() {
         }
         auto integrator = createIntegrator(*scene, refSettings, p);
         RenderStats stats = runProgressive(*integrator, refSettings);
+        if (stats.signal != 0) return interrupted(stats.signal, "the reference run");
         ref = integrator->image();
         writeExr(prefix + "-reference.exr", ref);
         if (!settings.quiet)
@@ -136,6 +147,7 @@ int ConvergeCommand::run() {
     ConvergenceResult result = runConvergence(labels, iterations, ref, [&](const std::string& label) {
         return createIntegrator(*scene, settings, series.at(label));
     }, copt);
+    if (result.signal != 0) return interrupted(result.signal, "the measured runs");
     AtomicFileSet outputs;   // the CSV and its plot appear together
     writeConvergenceCsv(prefix + ".csv", result, &outputs);
     writeConvergenceSvg(prefix + ".svg", result, "Relative L1 error vs iterations: " + sceneFlags.scene, &outputs);

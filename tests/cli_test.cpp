@@ -265,6 +265,35 @@ TEST_F(CliTest, InterruptStopsBetweenIterationsAndLeavesNoTemporaryFile) {
     }
 }
 
+// converge stops on SIGINT or SIGTERM too, in its reference run or in the
+// measured ones, and then writes no CSV or plot: a cut experiment has no
+// complete curve. The reference, written before the runs, stays.
+TEST_F(CliTest, InterruptStopsConvergeWithNothingHalfWritten) {
+    for (const char* signal : {"INT", "TERM"}) {
+        for (const char* phase : {"reference: ", "reference took"}) {
+            fs::remove_all(dir);
+            fs::create_directories(dir);
+            const std::string prefix = (dir / "c").string(), err = (dir / "err.txt").string();
+            const std::string cmd = std::string(RB_CLI_PATH) +
+                                    " converge cornell --resolution 16x16 --iterations 1000000 "
+                                    "--reference-iterations " + (std::string(phase) == "reference: " ? "1000000" : "5") +
+                                    " --sequences pcg,halton -o " + prefix + " 2>" + err +
+                                    " & pid=$!; for i in $(seq 300); do grep -q \"" + phase + "\" " + err +
+                                    " && break; sleep 0.1; done; sleep 0.5; kill -" + signal +
+                                    " $pid; for i in $(seq 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done;"
+                                    " kill -KILL $pid 2>/dev/null; wait $pid; exit $?";  // ignored: 137, not a hang
+            const int status = std::system(("sh -c '" + cmd + "'").c_str());
+            ASSERT_TRUE(WIFEXITED(status));
+            EXPECT_EQ(WEXITSTATUS(status), std::string(signal) == "INT" ? 130 : 143) << signal << " " << phase;
+            EXPECT_FALSE(fs::exists(prefix + ".csv")) << signal << " " << phase;
+            EXPECT_FALSE(fs::exists(prefix + ".svg")) << signal << " " << phase;
+            EXPECT_EQ(fs::exists(prefix + "-reference.exr"), std::string(phase) != "reference: ") << phase;
+            for (const auto& e : fs::directory_iterator(dir))
+                EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+        }
+    }
+}
+
 // --checkpoint and --resume: a run cut in two gives the image of one run, bit
 // for bit, with every method; the resumed run needs only the scene, its
 // flags and the budget, and --time counts the checkpoint's time.

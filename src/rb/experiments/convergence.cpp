@@ -5,6 +5,7 @@
 #include "rb/experiments/svg_plot.h"
 #include "rb/core/atomic_file.h"
 #include "rb/image/image_io.h"
+#include "rb/render/interrupt.h"
 #include "rb/render/progress.h"
 
 #include <algorithm>
@@ -45,6 +46,9 @@ ConvergenceSeries runOne(const std::string& sequence, int64_t iterations, const 
         // Only iterate() is timed: measuring the error is the experiment's cost, not the method's.
         const auto start = Clock::now();
         for (; done < target; ++done) {
+            // A stop asked by SIGINT or SIGTERM (render/interrupt.h) ends the
+            // experiment between iterations; its series is incomplete.
+            if (interruptSignal() != 0) return series;
             integrator->iterate(done);
             progress.update(done + 1);
         }
@@ -71,8 +75,10 @@ ConvergenceResult runConvergence(const std::vector<std::string>& sequences, int6
     const std::vector<int64_t> schedule = logSpacedSchedule(iterations, options.pointsPerDecade);
     ConvergenceResult result;
     // One after another on this thread: "rand" is process-global state.
-    for (const std::string& sequence : sequences)
+    for (const std::string& sequence : sequences) {
         result.series.push_back(runOne(sequence, iterations, reference, make, schedule, options.quiet));
+        if ((result.signal = interruptSignal()) != 0) break;
+    }
     return result;
 }
 

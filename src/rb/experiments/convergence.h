@@ -36,6 +36,7 @@ struct ConvergenceSeries {
 
 struct ConvergenceResult {
     std::vector<ConvergenceSeries> series;  ///< in the order the sequences were given
+    int signal = 0;  ///< SIGINT or SIGTERM if one stopped the runs (under an InterruptGuard); 0: all ran
 };
 
 /// Makes a fresh integrator whose randomization points come from `sequence`.
@@ -49,7 +50,8 @@ struct ConvergenceOptions {
 /// For each sequence in turn (not in parallel: the "rand" sequence is global
 /// state), makes an integrator, runs `iterations` iterations (index 0, 1, ...)
 /// and measures at logSpacedSchedule(iterations). Unless quiet, prints one
-/// summary line per sequence to stderr. Throws InputError for iterations < 1,
+/// summary line per sequence to stderr. Stops between iterations when
+/// interruptSignal() is set, with result.signal saying so. Throws InputError for iterations < 1,
 /// an empty sequence list, or an image whose size differs from the reference.
 ConvergenceResult runConvergence(const std::vector<std::string>& sequences, int64_t iterations,
                                  const Film& reference, const IntegratorFactory& make,
