@@ -82,8 +82,29 @@ inline MapTriangle projectTriangle(const MapFrame& map, const Vec3 (&p)[3]) {
     return t;
 }
 
+/// The lattice points [x0, x1] × [y0, y1] of the map in the triangle's
+/// bounding box (none where x0 > x1 or y0 > y1): a bound on those it covers.
+struct LatticeBox {
+    int x0, x1, y0, y1;
+    int64_t count() const { return x0 > x1 || y0 > y1 ? 0 : int64_t(x1 - x0 + 1) * int64_t(y1 - y0 + 1); }
+};
+
+inline LatticeBox latticeBox(const MapTriangle& t, int n) {
+    const int64_t loX = std::min({t.x[0], t.x[1], t.x[2]}), hiX = std::max({t.x[0], t.x[1], t.x[2]});
+    const int64_t loY = std::min({t.y[0], t.y[1], t.y[2]}), hiY = std::max({t.y[0], t.y[1], t.y[2]});
+    // Lattice points are the multiples of kSubPixelOne (arithmetic shifts: floor).
+    return {int(std::max<int64_t>(0, (loX + kSubPixelOne - 1) >> kSubPixelBits)),
+            int(std::min<int64_t>(n - 1, hiX >> kSubPixelBits)),
+            int(std::max<int64_t>(0, (loY + kSubPixelOne - 1) >> kSubPixelBits)),
+            int(std::min<int64_t>(n - 1, hiY >> kSubPixelBits))};
+}
+
 /// Calls emit(x, y, depth) for every lattice point (x, y) with yBegin ≤ y < yEnd,
-/// 0 ≤ x < n, that lies inside the triangle under the fill rule above.
+/// 0 ≤ x < n, that lies inside the triangle under the fill rule above, row by
+/// row, x increasing. The depths are those of the unclipped triangle to the
+/// bit: the steps start at its first row inside the map whatever yBegin is, so
+/// that a map processed a stretch of rows at a time sorts its lines as one
+/// processed at once does.
 template <class Emit>
 inline void rasterizeTriangle(const MapTriangle& tri, int n, int yBegin, int yEnd, Emit&& emit) {
     int64_t x[3] = {tri.x[0], tri.x[1], tri.x[2]};
@@ -97,14 +118,9 @@ inline void rasterizeTriangle(const MapTriangle& tri, int n, int yBegin, int yEn
         std::swap(z[1], z[2]);
         area2 = -area2;
     }
-    int64_t loX = std::min({x[0], x[1], x[2]}), hiX = std::max({x[0], x[1], x[2]});
-    int64_t loY = std::min({y[0], y[1], y[2]}), hiY = std::max({y[0], y[1], y[2]});
-    // Lattice points are the multiples of kSubPixelOne (arithmetic shifts: floor).
-    int x0 = int(std::max<int64_t>(0, (loX + kSubPixelOne - 1) >> kSubPixelBits));
-    int x1 = int(std::min<int64_t>(n - 1, hiX >> kSubPixelBits));
-    int y0 = int(std::max<int64_t>(yBegin, (loY + kSubPixelOne - 1) >> kSubPixelBits));
-    int y1 = int(std::min<int64_t>(yEnd - 1, hiY >> kSubPixelBits));
-    if (x0 > x1 || y0 > y1) return;
+    const LatticeBox box = latticeBox(tri, n);
+    const int x0 = box.x0, x1 = box.x1, y0 = box.y0, y1 = std::min(box.y1, yEnd - 1);
+    if (x0 > x1 || std::max(y0, yBegin) > y1) return;
 
     // Edge k runs from vertex k+1 to vertex k+2; E_k / area2 is the barycentric of vertex k.
     int64_t dx[3], dy[3], rowE[3], bias[3];
@@ -127,7 +143,11 @@ inline void rasterizeTriangle(const MapTriangle& tri, int n, int yBegin, int yEn
                                    double(dy[2]) * double(z[2])) * invArea2;
     const double depthDy = one * (double(dx[0]) * double(z[0]) + double(dx[1]) * double(z[1]) +
                                   double(dx[2]) * double(z[2])) * invArea2;
-    for (int py = y0; py <= y1; ++py) {
+    for (int py = y0; py < yBegin; ++py) {  // the same steps as unclipped: the same bits
+        for (int k = 0; k < 3; ++k) rowE[k] += dx[k] << kSubPixelBits;
+        rowDepth += depthDy;
+    }
+    for (int py = std::max(y0, yBegin); py <= y1; ++py) {
         int64_t e0 = rowE[0], e1 = rowE[1], e2 = rowE[2];
         double depth = rowDepth;
         for (int px = x0; px <= x1; ++px) {
