@@ -3,11 +3,14 @@
 // line that names what takes the room and the limit it exceeds.
 
 #include "cli_fixture.h"
+#include "rb/image/image_io.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
+#include <sys/resource.h>
 
 using namespace rb_cli_test;
 
@@ -29,21 +32,6 @@ TEST_F(CliTest, MaxMemoryRefusesARenderThatWouldExceedIt) {
     EXPECT_EQ(fits.exitCode, 0) << fits.err;
 }
 
-TEST_F(CliTest, CoincidentTrianglesAreRefusedForTheirDepthComplexity) {
-    // Every global line crosses all 10,000 triangles: the exact engine would
-    // keep 10,000 fragments per line, over 100 GiB for one direction.
-    std::ofstream obj(dir / "stack.obj");
-    obj << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    for (int i = 0; i < 10000; ++i) obj << "f 1 2 3\n";
-    obj.close();
-    expectInputError("render " + (dir / "stack.obj").string() + " -q -o " + (dir / "a.exr").string(),
-                     {"stack.obj", "visibility map", "fragments"});
-    // The path tracer keeps nothing per line and renders it.
-    RunResult path = runCli("render " + (dir / "stack.obj").string() +
-                            " --method path --spp 1 --resolution 16x16 -q -o " + (dir / "p.exr").string());
-    EXPECT_EQ(path.exitCode, 0) << path.err;
-}
-
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
 #define RB_ADDRESS_SANITIZER 1
@@ -52,6 +40,74 @@ TEST_F(CliTest, CoincidentTrianglesAreRefusedForTheirDepthComplexity) {
 #if defined(__SANITIZE_ADDRESS__)
 #define RB_ADDRESS_SANITIZER 1
 #endif
+
+TEST_F(CliTest, TenThousandCoincidentTrianglesRenderInBoundedMemory) {
+    // Every global line through the stack crosses all 10,000 triangles: up
+    // to 10^8 fragments in one direction, 3.4 GiB for the whole map at once.
+    // The exact engine keeps 256 MiB of them at a time (--map-memory), so
+    // one iteration must run in under 1 GiB. The stack is a black emitter facing
+    // down onto a grey triangle below it, whose light therefore crosses every
+    // line's 10,000 hits. Without tessellation (--max-edge-fraction 0) the
+    // scene is 10,001 patches; the default cuts every triangle into 256,
+    // whose patch data alone would take 1.1 GiB.
+    std::ofstream stack(dir / "stack.obj");
+    stack << "v 0 0 0\nv 3 0 0\nv 0 3 0\n";
+    for (int i = 0; i < 10000; ++i) stack << "f 1 3 2\n";  // front side -z
+    stack.close();
+    // Twice the stack's size, 0.3 below it, its centroid below the
+    // stack's: centroid order is depth order on every line, so the painter's
+    // engine is exact here. The eye looks out from between the two.
+    const std::string scene = write("s.json", R"({
+  "camera": { "position": [1, 1, -0.15], "look_at": [7, 7, -0.15], "up": [0, 0, 1], "vfov": 90 },
+  "materials": [
+    { "name": "lamp", "type": "lambert", "reflectance": 0, "emission": 1 },
+    { "name": "grey", "type": "lambert", "reflectance": 0.6 }
+  ],
+  "objects": [
+    { "type": "mesh", "file": "stack.obj", "material": "lamp" },
+    { "type": "mesh", "material": "grey", "positions": [[-1, -1, -0.3], [5, -1, -0.3], [-1, 5, -0.3]],
+      "faces": [[0, 1, 2]] }
+  ]
+})");
+    const std::string common = "render " + scene +
+                               " --max-edge-fraction 0 --split-contacts off --iterations 1 --resolution 32x32 "
+                               "--eye-samples 1 --direct bundle --gather patch -q -o ";
+    const fs::path exact = dir / "exact.exr", spans = dir / "spans.exr", painter = dir / "painter.exr";
+    RunResult r = runCli(common + exact.string());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    rusage usage{};
+    ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
+#ifndef RB_ADDRESS_SANITIZER  // its shadow memory and quarantine are not the program's
+    EXPECT_LT(double(usage.ru_maxrss) * 1024.0, 1024.0 * 1024.0 * 1024.0) << "peak RSS " << usage.ru_maxrss << " KiB";
+#endif
+    // 1 MiB cuts every row into spans of pixels: the same image to the bit.
+    r = runCli(common + spans.string() + " --map-memory 1");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = runCli(common + painter.string() + " --engine painter");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const rb::Film a = rb::readImage(exact.string()), b = rb::readImage(spans.string()),
+                   p = rb::readImage(painter.string());
+    EXPECT_EQ(a.pixels(), b.pixels());
+    // Where the eye sees the stack's underside the image is its emission,
+    // exactly (black: nothing reflected); the grey triangle is lit through
+    // the lines; the two engines make the same pairs, so they differ only
+    // in the order of their sums.
+    int lamp = 0, lit = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(a[i][c], p[i][c], 1e-4f * (1 + std::fabs(p[i][c]))) << "pixel " << i;
+            ASSERT_TRUE(std::isfinite(a[i][c]));
+        }
+    for (size_t i = 0; i < a.size(); ++i) {
+        lamp += a[i] == rb::Rgb(1.0f);
+        lit += a[i].r > 0 && !(a[i] == rb::Rgb(1.0f));
+    }
+    // The upper half of the view is the stack, the lower the grey triangle,
+    // lit where the stack's shadow along d falls on it (for three quarters of
+    // the directions; seed 1's first is one).
+    EXPECT_GT(lamp, 300);
+    EXPECT_GT(lit, 300);
+}
 
 TEST_F(CliTest, AnAddressSpaceLimitIsTheMemoryAvailable) {
 #ifdef RB_ADDRESS_SANITIZER

@@ -27,6 +27,11 @@ struct BundleOptions {
     /// exact: per-pixel fragment lists sorted by depth; painter: the paper's
     /// centroid-sorted id buffer (approximate where patches overlap in depth).
     enum class Engine { Exact, Painter } engine = Engine::Exact;
+    /// The exact engine's scratch memory in MiB (0 = 256): at most this much of
+    /// fragments and sorted lines at once. A map whose fragments (its area
+    /// times the depth complexity) need more is processed a stretch of rows at
+    /// a time, with the same image to the bit, a little slower.
+    float mapMemory = 0;
     /// true: transfer along +d and -d at once, weight 2π; false: along +d only, 4π.
     bool twoWay = true;
     /// Phong: BSDF and shading normal at each pixel's visible point (item buffer);
@@ -127,6 +132,9 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
                         "transfer along +d and -d at once (w = 2π) or along +d only (w = 4π)"),
         numberOption<O>("map-resolution", &O::mapResolution, 0, 8192,
                         "visibility map N x N (0 = from the patch count)"),
+        numberOption<O>("map-memory", &O::mapMemory, 0, 1e6,
+                        "exact engine: MiB of the map's lines at once (0 = 256); a deeper map is processed a "
+                        "stretch of rows at a time, with the same image"),
         choiceOption<O>("eye", &O::eye, {{"phong", O::EyeEstimate::Phong}, {"per-patch", O::EyeEstimate::PerPatch}},
                         "image estimate: per pixel (phong) or one radiance per patch"),
         choiceOption<O>("gather", &O::gather, {{"line", O::Gather::Line}, {"patch", O::Gather::Patch}},
@@ -168,6 +176,10 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
     return table;
 }
 
+
+/// The exact engine's scratch budget in bytes: BundleOptions::mapMemory MiB,
+/// or kDefaultMapBytes (visibility_engine.h) where it is 0.
+size_t mapMemoryBytes(const BundleOptions& options);
 
 /// N for a scene of `patches` patches: clamp(round(4·√patches), 128, 1024), i.e.
 /// 16 map pixels per patch over the map's square (≈ 512 at 16k patches). The

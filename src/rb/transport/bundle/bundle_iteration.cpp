@@ -56,7 +56,8 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
       m_directions(directions ? std::move(directions) : std::make_unique<EpochStrataSequence>(
                                                    settings.seed, kEpochStrataPerSide, kEpochStrataStreams)),
       m_rasterRng(settings.seed, streams::kRaster),
-      m_engine(options.engine == BundleOptions::Engine::Exact ? makeExactEngine() : makePainterEngine()),
+      m_engine(options.engine == BundleOptions::Engine::Exact ? makeExactEngine(mapMemoryBytes(options))
+                                                               : makePainterEngine()),
       m_eye(scene, m_geometry, EyeSampling::from(options), settings.seed) {
     if (options.direct == BundleOptions::Direct::Shadow) {
         m_direct = std::make_unique<DirectLight>(scene, m_geometry, m_shadowMaterial, settings.seed);
@@ -72,7 +73,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     const size_t pixels = size_t(m_eye.width()) * size_t(m_eye.height());
     m_bundleSum = ImageSum(pixels);
     if (m_direct) m_directSum = ImageSum(pixels);
-    if (options.gather == BundleOptions::Gather::Line && m_engine->lines()) m_gatherSum = ImageSum(pixels);
+    if (options.gather == BundleOptions::Gather::Line && m_engine->ordersLines()) m_gatherSum = ImageSum(pixels);
     if (m_options.finalGather == BundleOptions::FinalGatherMode::Auto)
         m_options.finalGather = defaultFinalGather(pixels, m_mapResolution) ? BundleOptions::FinalGatherMode::On
                                                                             : BundleOptions::FinalGatherMode::Off;
@@ -104,11 +105,6 @@ MapFrame BundleIteration::nextMapFrame() {
 
 void BundleIteration::step(bool estimateImage) {
     using Clock = std::chrono::steady_clock;
-    // 1–2. Visibility map and transfer along ±d.
-    MapFrame map = nextMapFrame();
-    TransferJob job{m_geometry, map, m_L, m_scene.environment(), m_options.twoWay};
-    m_engine->transfer(job, m_I, m_times);
-
     // D-step: iteration k of a walk (k = 0 at its start) transports
     // T*_k...T*_1 (Le + C), and the walk's estimate is M Le plus the D bundle
     // terms, against one full estimate per iteration in normal iteration. Adding
@@ -120,18 +116,29 @@ void BundleIteration::step(bool estimateImage) {
     const bool walkStart = m_iterations % D == 0;
     if (dstep && m_bundleSum.count == 0 && !walkStart) estimateImage = false;
 
+    // 1–2. Visibility map and transfer along ±d. The eye's per-point gather
+    // reads the lines during the transfer, which may keep only a stretch of
+    // them at a time (LineVisitor).
+    MapFrame map = nextMapFrame();
+    TransferJob job{m_geometry, map, m_L, m_scene.environment(), m_options.twoWay};
+    std::optional<GatherLines> lineSet;
+    EyeGatherPass gather;
+    const bool lines = m_options.gather == BundleOptions::Gather::Line && m_engine->ordersLines();
+    if (estimateImage && lines && m_bundleSum.count % m_options.gatherEvery == 0) {
+        // Braces: clang 15 has no aggregate initialization from parentheses.
+        lineSet.emplace(GatherLines{map, m_geometry, m_L, m_scene.environment(),
+                                    gatherRadius(m_options.gatherRadius, m_gatherSum.count)});
+        gather = {&*lineSet, &m_gatherSum.sums, m_gatherSum.count};
+        auto t0 = Clock::now();
+        job.lineVisitor = m_eye.beginLineGather(gather);
+        m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+    m_engine->transfer(job, m_I, m_times);
+    if (job.lineVisitor) m_times.image += m_eye.lineGatherSeconds();
+
     // 4. Image estimate from I, before I is reflected away.
     if (estimateImage) {
         auto t0 = Clock::now();
-        const LineIndex* lines = m_options.gather == BundleOptions::Gather::Line ? m_engine->lines() : nullptr;
-        std::optional<GatherLines> lineSet;
-        EyeGatherPass gather;
-        if (lines && m_bundleSum.count % m_options.gatherEvery == 0) {
-            // Braces: clang 15 has no aggregate initialization from parentheses.
-            lineSet.emplace(GatherLines{*lines, map, m_geometry, m_L, m_scene.environment(),
-                                        gatherRadius(m_options.gatherRadius, m_gatherSum.count)});
-            gather = {&*lineSet, &m_gatherSum.sums, m_gatherSum.count};
-        }
         EyeFinalGatherPass final;
         if (m_finalGather) {
             // With D-step the eye weighs I by D·w (below); the cache must too.

@@ -80,6 +80,8 @@ public:
     static constexpr size_t kStateBytesPerPatch = 4 * sizeof(Rgb);
     /// Fragment lists / id buffer, which scale with the map, not the patches.
     size_t engineScratchBytes() const { return m_engine->scratchBytes(); }
+    /// How many stretches the last transfer cut the map into (1: none; BundleOptions::mapMemory).
+    int mapStretches() const { return m_engine->stretches(); }
     size_t imageBytes() const {
         return m_eye.bytes() +
                (m_bundleSum.sums.capacity() + m_directSum.sums.capacity() + m_gatherSum.sums.capacity() +

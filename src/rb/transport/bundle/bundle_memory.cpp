@@ -5,10 +5,13 @@
 
 #include "rb/core/text.h"
 #include "rb/transport/bundle/bundle.h"
+#include "rb/transport/bundle/eye_gather.h"
 #include "rb/transport/bundle/item_buffer.h"
 #include "rb/transport/bundle/transfer.h"
 #include "rb/transport/bundle/visibility_engine.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -16,10 +19,6 @@ namespace rb {
 
 namespace {
 
-/// Bytes of one fragment of the exact engine: its raster-order and band-order
-/// copies (LineFragment), its entry in the sorted line (LineHit), and the
-/// vectors' growth slack.
-constexpr double kFragmentBytes = 2 * sizeof(LineFragment) + sizeof(LineHit) + 8;
 /// Image accumulators (three ImageSums), the Film and the eye's per-pixel state.
 constexpr double kBytesPerPixel = 3 * 24 + 12 + 44;
 
@@ -52,12 +51,38 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
         // A line crosses every patch in its way, so one direction d makes
         // n² Σ A_i |n_i · d| / (2r)² fragments on a map of side 2r: the depth
         // complexity, which no bound on n alone captures (1000 coincident
-        // triangles make 1000 fragments per line). The engine keeps its
-        // buffers at the largest iteration's size, so take the largest d.
+        // triangles make 1000 fragments per line). The engine keeps at most
+        // its budget of them at once (BundleOptions::mapMemory) and processes
+        // a deeper map a stretch at a time; its per-line tables scale with
+        // the map and the patches: where a pixel's line ends, the fragments
+        // per chunk of patches and row (twice: rows, and the pixels of a row
+        // cut into spans), the rows of each patch.
         const double r = size.radius;
         const double fragments = r > 0 ? n * n * size.maxProjectedArea / (4 * r * r) : 0;
-        m.add("visibility map (up to " + times(fragments, "fragments", kFragmentBytes) + ", " + formatNumber(n) + "^2 lines)",
-              fragments * kFragmentBytes + n * n * 4);
+        const double bytes = double(mapMemoryBytes(options));
+        // A map that fits is taken at once with its raster-order lists; one
+        // that does not, a stretch of the budget's fragments at a time (after
+        // a first try at once that takes up to the budget).
+        const double atOnce = std::floor(bytes / double(kExactBytesPerFragmentAtOnce));
+        const double stretch = std::floor(bytes / double(kExactBytesPerFragment));
+        const std::string what =
+            fragments <= atOnce
+                ? times(fragments, "fragments", double(kExactBytesPerFragmentAtOnce)) + " at once"
+                : times(std::min(fragments, stretch), "fragments", double(kExactBytesPerFragment)) +
+                      " at a time, of up to " + std::to_string(int64_t(fragments));
+        const double chunks = std::ceil(patches / double(kPatchChunk));
+        m.add("visibility map (" + what + "; " + formatNumber(n) + "^2 lines)",
+              std::max(std::min(fragments, atOnce) * double(kExactBytesPerFragmentAtOnce),
+                       std::min(fragments, stretch) * double(kExactBytesPerFragment)) +
+                  n * n * 4 + 2 * chunks * n * 4 + 2 * n * 8 + patches * 8);
+        if (options.gather == BundleOptions::Gather::Line && options.eye == BundleOptions::EyeEstimate::Phong) {
+            // The gather pass's points, while the transfer shows them its lines.
+            const double k = options.eyeSamplesPerIteration > 0
+                                 ? std::min(samples, double(options.eyeSamplesPerIteration))
+                                 : samples;
+            m.add("line gather (" + times(pixels * k, "points", double(PointGathers::kBytesPerPoint)) + ")",
+                  pixels * k * double(PointGathers::kBytesPerPoint));
+        }
     } else {
         m.add("visibility map (" + formatNumber(n) + "^2 lines)", n * n * 4 + patches * 40);
     }

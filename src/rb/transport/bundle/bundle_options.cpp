@@ -1,6 +1,7 @@
 #include "rb/transport/bundle/bundle.h"
 
 #include "rb/core/parameters.h"
+#include "rb/transport/bundle/visibility_engine.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,10 @@ void prepareBundleScene(LoadOptions& options, bool edgeFractionGiven) {
     options.minimumPatches = kBundleMinimumPatches;
     if (!edgeFractionGiven) options.maxEdgeFraction = float(kBundleMaxEdgeFraction);
     options.splitContacts = true;
+}
+
+size_t mapMemoryBytes(const BundleOptions& options) {
+    return options.mapMemory > 0 ? size_t(double(options.mapMemory) * 1048576.0) : kDefaultMapBytes;
 }
 
 int defaultMapResolution(size_t patches) {

@@ -55,6 +55,31 @@ TEST(Determinism, SameSeedGivesBitIdenticalImagesForAnyThreadCount) {
         }
 }
 
+TEST(Determinism, TheMapsScratchBudgetDoesNotChangeABit) {
+    // 10 KiB of scratch (about 280 fragments) cuts the 219² map of 3000
+    // patches into hundreds of stretches, and its rows into spans of pixels;
+    // the image must be the one from the whole map at once, with the
+    // per-point gather at the nearest line and over a radius of 2 map pixels.
+    LoadOptions lo;
+    lo.targetPatches = 3000;
+    lo.width = lo.height = 24;
+    auto scene = loadScene("cornell-glossy", lo);
+    for (float radius : {0.5f, 2.0f}) {
+        BundleOptions o;
+        o.gatherRadius = radius;
+        o.gatherEvery = 1;
+        o.gatherShrink = 0;  // the correction at full weight, so that a change shows
+        const Film once = render(*scene, o, 5, 2, 8);
+        o.mapMemory = 0.01f;
+        RenderSettings settings;
+        BundleIteration it(*scene, settings, o);
+        it.step(true);
+        EXPECT_GT(it.mapStretches(), 219);  // rows cut into spans
+        expectIdentical(once, render(*scene, o, 5, 2, 8), "stretches vs at once");
+        expectIdentical(once, render(*scene, o, 5, 1, 8), "stretches, 1 thread");
+    }
+}
+
 TEST(Determinism, IterationSchemesAreBitIdenticalForAnyThreadCount) {
     LoadOptions lo;
     lo.targetPatches = 3000;

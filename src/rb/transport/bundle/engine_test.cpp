@@ -3,15 +3,19 @@
 #include "rb/core/math.h"
 #include "rb/geometry/patch.h"
 #include "rb/sampling/rng.h"
+#include "rb/sampling/warp.h"
 #include "rb/image/image_io.h"
 #include "rb/scene/loader.h"
 #include "rb/transport/bundle/bundle.h"
+#include "rb/transport/bundle/eye_gather.h"
+#include "rb/transport/bundle/transfer.h"
 #include "rb/transport/bundle/visibility_engine.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -125,6 +129,71 @@ TEST(Engines, PainterMisordersTiltedPatchesThatOverlapInDepth) {
     EXPECT_NEAR(mean, 1.0, 4.5 * se + 1e-6);
 }
 
+
+TEST(Engines, ExactGivesTheSameBitsInStretchesAsAtOnce) {
+    // Deep lines: 24 layers of overlapping squares and a tilted triangle that
+    // crosses them. A budget of a few hundred fragments cuts the map into
+    // stretches of rows; one of a few dozen cuts rows into spans of pixels,
+    // and one fragment gives every line a stretch of its own. I and what the
+    // eye's points gather (nearest line, and a radius of 2.5 map pixels whose
+    // footprints straddle the stretches) must not change by a bit.
+    PatchSet s;
+    Rng layout(17, 3);
+    for (int layer = 0; layer < 24; ++layer)
+        addSquare(s.patches, -1.0f + 0.6f * layout.next1D(), -1.0f + 0.6f * layout.next1D(), 1.2f,
+                  0.1f * float(layer) - 1.2f, layer % 3 != 0);
+    s.patches.push_back(makeFlatPatch({-1, -1, -1.5f}, {1, -0.8f, 1.3f}, {-0.7f, 1, 0.2f}, 0, 0));
+    finish(s);
+    // At N = 60 a row holds up to a few hundred fragments, the map a few thousand.
+    std::vector<std::unique_ptr<VisibilityEngine>> engines;
+    for (size_t fragments : {size_t(1) << 24, size_t(600), size_t(20), size_t(1)})
+        engines.push_back(makeExactEngine(fragments * kExactBytesPerFragment));
+    Rng rng(23, 5);
+    for (int r = 0; r < 6; ++r) {
+        // Not near edge-on to the layers, so that the lines are deep.
+        Vec3 d = normalize(Vec3(rng.next1D() - 0.5f, rng.next1D() - 0.5f, 0.8f));
+        if (r % 2) d = -d;
+        MapFrame map = makeMapFrame(d, s.geometry.center, s.geometry.radius, 60, kTwoPi * rng.next1D(), rng.next2D());
+        std::vector<PointGathers::Point> points;
+        for (int k = 0; k < 400; ++k) {
+            const size_t i = size_t(rng.next1D() * float(s.patches.size() - 1));
+            points.push_back({s.patches[i].point({0.3f * rng.next1D(), 0.3f * rng.next1D()}), s.geometry.frames[i].n});
+        }
+        for (float radius : {0.5f, 2.5f}) {
+            GatherLines g{map, s.geometry, s.radiance, Rgb(0.7f), radius};
+            PatchIncoming first;
+            std::vector<PointIncoming> firstAt;
+            for (size_t e = 0; e < engines.size(); ++e) {
+                PointGathers gathers;
+                gathers.points(points.size()) = points;
+                gathers.begin(g);
+                PatchIncoming in;
+                PhaseTimes t;
+                engines[e]->transfer({s.geometry, map, s.radiance, Rgb(0.7f), true, &gathers}, in, t);
+                std::vector<PointIncoming> at;
+                for (size_t k = 0; k < points.size(); ++k) at.push_back(gathers.result(k));
+                if (e == 0) {
+                    EXPECT_EQ(engines[e]->stretches(), 1);
+                    first = in;
+                    firstAt = at;
+                    continue;
+                }
+                EXPECT_GT(engines[e]->stretches(), engines[e - 1]->stretches());
+                EXPECT_TRUE(in.plus == first.plus && in.minus == first.minus) << "engine " << e;
+                int gathered = 0;
+                for (size_t k = 0; k < points.size(); ++k) {
+                    EXPECT_TRUE(at[k].minus == firstAt[k].minus && at[k].plus == firstAt[k].plus &&
+                                at[k].lines == firstAt[k].lines)
+                        << "engine " << e << " point " << k;
+                    gathered += at[k].lines > 0;
+                }
+                EXPECT_GT(gathered, 300);  // most points found their own surface on a line
+            }
+        }
+    }
+    // Rows cut into spans: more stretches than rows.
+    EXPECT_GT(engines[2]->stretches(), 60);
+}
 
 // On whole scenes the painter's centroid order is wrong only where patches
 // overlap in depth along d (contacts, intersections), so with the same seed,

@@ -1,21 +1,42 @@
 // Exact engine: every global line's hits sorted by their true depth along d
-// (SK98 §5). Parallel and deterministic:
-//   1. per patch chunk, rasterize into one fragment list, then group it by
-//      raster band (counting sort, stable: patch order within each band);
-//   2. per band, bucket the band's fragments by pixel (counting sort) and sort
-//      each pixel's list by (depth, patch id) — the tie on id makes the order,
-//      and so the result, independent of scheduling; then tell each fragment
-//      its neighbours on the line;
-//   3. per chunk, gather L of the neighbours into I (transfer.cpp).
+// (SK98 §5). Parallel, deterministic, and bounded: a line keeps one fragment
+// per patch it crosses, so the fragments grow with the depth complexity times
+// the map's area; a map whose fragments do not fit the scratch budget is
+// processed in stretches that do, and the memory stays fixed whatever the
+// overlap.
+//   0. At once, where the map fits with a raster-order copy of its fragments
+//      (ordinary scenes): per patch chunk, rasterize into a list, counting the
+//      fragments of every row, then copy the lists into place in one array:
+//      chunk-major, then by row, patch order within a row. Otherwise: count
+//      the fragments of every chunk and row (rasterizing without storing) and
+//      cut the map into stretches of consecutive rows that fit; a row that
+//      alone does not fit is cut into spans of pixels (one line is never cut);
+//      per stretch, rasterize clipped to it, each fragment straight into place.
+// Then per stretch (the whole map at once):
+//   1. per block of rows, bucket the fragments by pixel (counting sort) and
+//      sort each pixel's list by (depth, patch id) — the tie on id makes the
+//      order, and so the result, independent of scheduling; then tell each
+//      fragment its neighbours on the line;
+//   2. show the lines to the job's visitor (the eye's gather), then gather L
+//      of the neighbours into I (transfer.cpp).
+// The result is the same to the bit whatever the stretches: the rasterizer's
+// depths do not depend on the clip, a line's sorted order is unique, and
+// every I_i adds its fragments in raster order across the stretches.
 
+#include "rb/core/check.h"
 #include "rb/transport/bundle/transfer.h"
 #include "rb/transport/bundle/visibility_engine.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <climits>
+#include <memory>
 #include <span>
+#include <type_traits>
+#include <utility>
 
 namespace rb {
 
@@ -25,129 +46,412 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+bool hitBefore(const LineHit& a, const LineHit& b) {
+    return a.depth < b.depth || (a.depth == b.depth && a.patch < b.patch);
+}
+
+/// Sorts a line by (depth, patch id). Lines are short (a few hits), or deep
+/// and nearly in order (coincident patches come in id order, already
+/// sorted): insertion sort, O(hits + moves). It gives up to std::sort once
+/// the moves pass a few per hit, so that a deep line of patches in random
+/// order does not cost its length squared. The keys are unique, so every
+/// way gives the same order.
+void sortLine(LineHit* list, uint32_t m) {
+    const uint64_t maxMoves = 8 * uint64_t(m) + 64;
+    uint64_t moves = 0;
+    for (uint32_t k = 1; k < m; ++k) {
+        LineHit e = list[k];
+        uint32_t j = k;
+        while (j > 0 && hitBefore(e, list[j - 1])) {
+            list[j] = list[j - 1];
+            --j;
+            if (++moves > maxMoves) {
+                list[j] = e;
+                std::sort(list, list + m, hitBefore);
+                return;
+            }
+        }
+        list[j] = e;
+    }
+}
+
+/// Leaves new elements of trivial types uninitialized: the engine writes
+/// every fragment, entry and end before reading it, and a fill of the
+/// buffers would be one more serial pass over them.
+template <class T>
+struct NoFill : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = NoFill<U>;
+    };
+    template <class U>
+    void construct(U* p) noexcept {
+        static_assert(std::is_trivially_default_constructible_v<U>);
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+template <class T>
+using Buffer = std::vector<T, NoFill<T>>;
+
+/// A stretch of the map, cut into cells (rows, or pixels of one row), whose
+/// fragment counts per chunk a table holds.
+struct Stretch {
+    size_t begin, end;    ///< lattice-point indices y·N + x
+    int row0, row1;       ///< rows [row0, row1) that it touches
+    bool rowCells;        ///< cells are rows [row0, row1); else pixels [cell0, cell0 + cells) of row0
+    int cell0, cells;
+    std::vector<uint32_t>* table;          ///< counts per chunk (stride N), cells from cell0
+    const std::vector<uint64_t>* totals;   ///< count per cell over the chunks
+};
+
 class ExactEngine final : public VisibilityEngine, public LineIndex {
 public:
+    explicit ExactEngine(size_t mapBytes)
+        : m_budget(std::clamp<size_t>(mapBytes / kExactBytesPerFragment, 1, size_t(1) << 31)),
+          m_budgetAtOnce(std::min(mapBytes / kExactBytesPerFragmentAtOnce, m_budget)) {}
+
     void transfer(const TransferJob& job, PatchIncoming& incoming, PhaseTimes& times) override {
         auto t0 = std::chrono::steady_clock::now();
         const int n = job.map.n;
         m_n = n;
-        const int bands = (n + kBandRows - 1) / kBandRows;
         const size_t patches = job.geometry.size();
-        const size_t chunks = (patches + kPatchChunk - 1) / kPatchChunk;
-        m_chunks.resize(chunks);
-        m_bands.resize(size_t(bands));
-        rasterize(job, bands, chunks);
-        orderLines(n, bands, chunks);
-        times.raster += secondsSince(t0);
-
-        auto t1 = std::chrono::steady_clock::now();
-        gatherIncoming(job, m_fragments, incoming);
-        times.transfer += secondsSince(t1);
+        m_chunks = (patches + kPatchChunk - 1) / kPatchChunk;
+        incoming.plus.assign(patches, Rgb());
+        incoming.minus.assign(patches, Rgb());
+        m_stretches = 0;
+        m_gatherSeconds = m_visitSeconds = 0;
+        // At once when the last map fitted: an attempt that does not fit
+        // costs up to its budget of rasterizing.
+        if (m_lastTotal <= m_budgetAtOnce && rasterizeAtOnce(job, incoming)) {
+            finishTransfer(job, incoming, times, t0);
+            return;
+        }
+        countRows(job);
+        for (int y = 0; y < n;) {
+            if (m_rowTotal[size_t(y)] > m_budget) {
+                splitRow(job, y, incoming);
+                ++y;
+                continue;
+            }
+            uint64_t total = m_rowTotal[size_t(y)];
+            int y1 = y + 1;
+            while (y1 < n && total + m_rowTotal[size_t(y1)] <= m_budget) total += m_rowTotal[size_t(y1++)];
+            process(job, {size_t(y) * size_t(n), size_t(y1) * size_t(n), y, y1, true, y, y1 - y, &m_rowCount,
+                          &m_rowTotal},
+                    incoming);
+            y = y1;
+        }
+        finishTransfer(job, incoming, times, t0);
     }
 
     std::string name() const override { return "exact"; }
 
     size_t scratchBytes() const override {
-        size_t bytes = 0;
-        for (const auto& c : m_chunks)
-            bytes += (c.raw.capacity() + c.byBand.capacity()) * sizeof(LineFragment) +
-                     c.bandStart.capacity() * sizeof(uint32_t);
-        for (const auto& b : m_bands)
-            bytes += b.start.capacity() * sizeof(uint32_t) + b.entries.capacity() * sizeof(Entry);
+        return m_fragments.capacity() * sizeof(LineFragment) + m_entries.capacity() * sizeof(LineHit) +
+               (m_ends.capacity() + m_rowCount.capacity() + m_pixelCount.capacity()) *
+                   sizeof(uint32_t) +
+               (m_rowTotal.capacity() + m_pixelTotal.capacity() + m_cellBase.capacity()) * sizeof(uint64_t) +
+               m_chunkBegin.capacity() * sizeof(size_t) + rawBytes() +
+               (m_patchRows.capacity() + m_chunkRows.capacity()) * sizeof(RowRange);
+    }
+
+    size_t rawBytes() const {
+        size_t bytes = m_raw.capacity() * sizeof(m_raw[0]);
+        for (const auto& raw : m_raw) bytes += raw.capacity() * sizeof(LineFragment);
         return bytes;
     }
 
-    const LineIndex* lines() const override { return this; }
+    bool ordersLines() const override { return true; }
+    int stretches() const override { return m_stretches; }
 
     std::span<const LineHit> line(int x, int y) const override {
-        const Band& band = m_bands[size_t(y / kBandRows)];
-        const size_t p = size_t(y % kBandRows) * size_t(m_n) + size_t(x);
-        // After orderBand, start[p] is the end of pixel p's list (see the scatter).
-        const uint32_t begin = p == 0 ? 0 : band.start[p - 1], end = band.start[p];
-        return std::span<const LineHit>(band.entries.data() + begin, end - begin);
+        const size_t q = size_t(y) * size_t(m_n) + size_t(x) - m_begin;
+        // After orderCells, m_ends[q] is the end of lattice point q's list.
+        const uint32_t begin = q == 0 ? 0 : m_ends[q - 1], end = m_ends[q];
+        return std::span<const LineHit>(m_entries.data() + begin, end - begin);
     }
 
 private:
-    using Entry = LineHit;
-    struct Band {
-        std::vector<uint32_t> start;  // per pixel of the band, +1; counting sort
-        std::vector<Entry> entries;
+    struct RowRange {
+        int lo = INT_MAX, hi = -1;  ///< first and last row with a fragment
+        bool meets(int row0, int row1) const { return lo < row1 && hi >= row0; }
     };
 
-    void rasterize(const TransferJob& job, int bands, size_t chunks) {
-        const size_t patches = job.geometry.size();
-        const int n = job.map.n;
-        m_fragments.resize(chunks);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+    void finishTransfer(const TransferJob& job, PatchIncoming& incoming, PhaseTimes& times,
+                        std::chrono::steady_clock::time_point t0) {
+        auto t1 = std::chrono::steady_clock::now();
+        normalizeIncoming(job, incoming);
+        const double normalize = secondsSince(t1);
+        times.transfer += m_gatherSeconds + normalize;
+        times.raster += secondsSince(t0) - normalize - m_gatherSeconds - m_visitSeconds;
+    }
+
+    /// The whole map as one stretch, in one rasterization, where its
+    /// fragments fit the budget with a raster-order copy of them
+    /// (m_budgetAtOnce): each chunk rasterizes into its own list, counting its
+    /// rows, and the lists are then copied into place. False, with nothing
+    /// transferred, as soon as the fragments may pass that budget (whether a
+    /// map near it is taken at once may depend on the threads' timing; the
+    /// result does not).
+    bool rasterizeAtOnce(const TransferJob& job, PatchIncoming& incoming) {
+        const size_t n = size_t(m_n), patches = job.geometry.size();
+        // The lists and the buffers of m_budgetAtOnce fragments fit the
+        // budget together; buffers left from larger stretches go first.
+        if (m_fragments.capacity() > m_budgetAtOnce || m_entries.capacity() > m_budgetAtOnce) {
+            Buffer<LineFragment>().swap(m_fragments);
+            Buffer<LineHit>().swap(m_entries);
+        }
+        m_raw.resize(m_chunks);
+        m_rowCount.assign(m_chunks * n, 0);
+        std::atomic<size_t> total{0};
+        std::atomic<bool> over{false};
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+            MapTriangle tris[kPatchChunk];
             for (size_t c = r.begin(); c != r.end(); ++c) {
-                Chunk& chunk = m_chunks[c];
-                chunk.raw.clear();
-                chunk.bandStart.assign(size_t(bands) + 1, 0);
-                size_t hi = std::min(patches, (c + 1) * kPatchChunk);
-                for (size_t i = c * kPatchChunk; i < hi; ++i) {
-                    MapTriangle tri = projectTriangle(job.map, job.geometry.patches[i].p);
-                    uint32_t id = uint32_t(i);
-                    rasterizeTriangle(tri, n, 0, n, [&](int x, int y, float depth) {
-                        chunk.raw.push_back({uint32_t(y) * uint32_t(n) + uint32_t(x), depth, id});
-                        ++chunk.bandStart[size_t(y / kBandRows) + 1];
+                // Room for the chunk's bounding boxes first, so that the lists
+                // never pass the budget; then what they took.
+                const size_t first = c * kPatchChunk, count = std::min(patches, first + kPatchChunk) - first;
+                size_t bound = 0;
+                for (size_t k = 0; k < count; ++k) {
+                    tris[k] = projectTriangle(job.map, job.geometry.patches[first + k].p);
+                    bound += size_t(latticeBox(tris[k], m_n).count());
+                }
+                if (over.load(std::memory_order_relaxed) ||
+                    total.fetch_add(bound, std::memory_order_relaxed) + bound > m_budgetAtOnce) {
+                    over.store(true, std::memory_order_relaxed);
+                    return;
+                }
+                std::vector<LineFragment>& raw = m_raw[c];
+                raw.clear();
+                uint32_t* rows = m_rowCount.data() + c * n;
+                for (size_t k = 0; k < count; ++k) {
+                    const uint32_t id = uint32_t(first + k);
+                    rasterizeTriangle(tris[k], m_n, 0, m_n, [&](int x, int y, float depth) {
+                        raw.push_back({uint32_t(y) * uint32_t(n) + uint32_t(x), depth, id});
+                        ++rows[y];
                     });
                 }
-                // Group by band, keeping patch order inside each band.
-                for (int b = 0; b < bands; ++b) chunk.bandStart[size_t(b) + 1] += chunk.bandStart[size_t(b)];
-                chunk.byBand.resize(chunk.raw.size());
-                chunk.cursor.assign(chunk.bandStart.begin(), chunk.bandStart.end() - 1);
-                const uint32_t rowPixels = uint32_t(kBandRows) * uint32_t(n);
-                for (const LineFragment& f : chunk.raw) chunk.byBand[chunk.cursor[f.pixel / rowPixels]++] = f;
-                m_fragments[c] = std::span<LineFragment>(chunk.byBand);
+                total.fetch_sub(bound - raw.size(), std::memory_order_relaxed);
             }
         }, tbb::simple_partitioner());
-    }
-
-    void orderLines(int n, int bands, size_t chunks) {
-        tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& r) {
-            for (int b = r.begin(); b != r.end(); ++b) orderBand(n, chunks, b);
+        m_lastTotal = total.load();
+        if (over.load()) {
+            std::vector<std::vector<LineFragment>>().swap(m_raw);  // the stretches take the memory
+            return false;
+        }
+        m_rowTotal.assign(n, 0);
+        for (size_t c = 0; c < m_chunks; ++c)
+            for (size_t y = 0; y < n; ++y) m_rowTotal[y] += m_rowCount[c * n + y];
+        const Stretch s{0, n * n, 0, m_n, true, 0, m_n, &m_rowCount, &m_rowTotal};
+        layOut(s);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+            std::vector<uint32_t> cursor;
+            for (size_t c = r.begin(); c != r.end(); ++c) {
+                const uint32_t* start = m_rowCount.data() + c * n;
+                cursor.assign(start, start + n);
+                for (const LineFragment& f : m_raw[c]) m_fragments[cursor[f.pixel / n]++] = f;
+            }
         }, tbb::simple_partitioner());
+        orderVisitGather(job, s, incoming);
+        // The lists keep their capacity from map to map, and their sizes shift
+        // between chunks with d: past the budget together, they start again.
+        if (rawBytes() > 2 * m_budgetAtOnce * sizeof(LineFragment))
+            std::vector<std::vector<LineFragment>>().swap(m_raw);
+        return true;
     }
 
-    std::span<LineFragment> bandOf(size_t c, int b) {
-        Chunk& chunk = m_chunks[c];
-        return std::span<LineFragment>(chunk.byBand).subspan(chunk.bandStart[size_t(b)],
-                                                             chunk.bandStart[size_t(b) + 1] - chunk.bandStart[size_t(b)]);
-    }
-
-    void orderBand(int n, size_t chunks, int b) {
-        Band& band = m_bands[size_t(b)];
-        const uint32_t base = uint32_t(b * kBandRows) * uint32_t(n);
-        const uint32_t pixels = uint32_t(std::min(kBandRows, n - b * kBandRows)) * uint32_t(n);
-        band.start.assign(size_t(pixels) + 1, 0);
-        size_t total = 0;
-        for (size_t c = 0; c < chunks; ++c) {
-            std::span<const LineFragment> frags = bandOf(c, b);
-            total += frags.size();
-            for (const LineFragment& f : frags) ++band.start[f.pixel - base + 1];
-        }
-        for (uint32_t p = 0; p < pixels; ++p) band.start[p + 1] += band.start[p];
-        band.entries.resize(total);
-        // Scatter: start[p] advances to the end of pixel p's range = start of p+1.
-        for (size_t c = 0; c < chunks; ++c) {
-            for (LineFragment& f : bandOf(c, b)) band.entries[band.start[f.pixel - base]++] = {f.depth, f.patch, &f};
-        }
-        uint32_t begin = 0;
-        for (uint32_t p = 0; p < pixels; ++p) {
-            uint32_t end = band.start[p];
-            Entry* list = band.entries.data() + begin;
-            const uint32_t m = end - begin;
-            // Lists are short (a few hits per line): insertion sort by (depth, id).
-            for (uint32_t k = 1; k < m; ++k) {
-                Entry e = list[k];
-                uint32_t j = k;
-                while (j > 0 && (list[j - 1].depth > e.depth ||
-                                 (list[j - 1].depth == e.depth && list[j - 1].patch > e.patch))) {
-                    list[j] = list[j - 1];
-                    --j;
+    /// Step 0: the fragments per chunk and row, and the rows each patch covers.
+    void countRows(const TransferJob& job) {
+        const size_t patches = job.geometry.size(), n = size_t(m_n);
+        m_rowCount.assign(m_chunks * n, 0);
+        m_patchRows.resize(patches);
+        m_chunkRows.resize(m_chunks);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t c = r.begin(); c != r.end(); ++c) {
+                uint32_t* count = m_rowCount.data() + c * n;
+                RowRange chunkRows;
+                for (size_t i = c * kPatchChunk, hi = std::min(patches, i + kPatchChunk); i < hi; ++i) {
+                    RowRange rows;
+                    rasterizeTriangle(projectTriangle(job.map, job.geometry.patches[i].p), m_n, 0, m_n,
+                                      [&](int, int y, float) {
+                                          ++count[y];
+                                          rows.lo = std::min(rows.lo, y);
+                                          rows.hi = y;
+                                      });
+                    m_patchRows[i] = rows;
+                    chunkRows.lo = std::min(chunkRows.lo, rows.lo);
+                    chunkRows.hi = std::max(chunkRows.hi, rows.hi);
                 }
-                list[j] = e;
+                m_chunkRows[c] = chunkRows;
             }
+        }, tbb::simple_partitioner());
+        m_rowTotal.assign(n, 0);
+        for (size_t c = 0; c < m_chunks; ++c)
+            for (size_t y = 0; y < n; ++y) m_rowTotal[y] += m_rowCount[c * n + y];
+        m_lastTotal = 0;
+        for (uint64_t t : m_rowTotal) m_lastTotal += t;
+    }
+
+    /// A row with more fragments than the budget: per chunk and pixel counts
+    /// of the row, then spans of pixels that fit.
+    void splitRow(const TransferJob& job, int y, PatchIncoming& incoming) {
+        const size_t n = size_t(m_n);
+        m_pixelCount.assign(m_chunks * n, 0);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t c = r.begin(); c != r.end(); ++c) {
+                if (!m_chunkRows[c].meets(y, y + 1)) continue;
+                uint32_t* count = m_pixelCount.data() + c * n;
+                eachPatchIn(job, c, y, y + 1, [&](const MapTriangle& tri, uint32_t) {
+                    rasterizeTriangle(tri, m_n, y, y + 1, [&](int x, int, float) { ++count[x]; });
+                });
+            }
+        }, tbb::simple_partitioner());
+        m_pixelTotal.assign(n, 0);
+        for (size_t c = 0; c < m_chunks; ++c)
+            for (size_t x = 0; x < n; ++x) m_pixelTotal[x] += m_pixelCount[c * n + x];
+        const size_t row = size_t(y) * n;
+        for (int x = 0; x < m_n;) {
+            uint64_t total = m_pixelTotal[size_t(x)];
+            int x1 = x + 1;
+            while (x1 < m_n && total + m_pixelTotal[size_t(x1)] <= m_budget) total += m_pixelTotal[size_t(x1++)];
+            process(job,
+                    {row + size_t(x), row + size_t(x1), y, y + 1, false, x, x1 - x, &m_pixelCount, &m_pixelTotal},
+                    incoming);
+            x = x1;
+        }
+    }
+
+    /// Calls f(triangle, id) for the patches of chunk c with fragments in rows [row0, row1).
+    template <class F>
+    void eachPatchIn(const TransferJob& job, size_t c, int row0, int row1, F&& f) const {
+        for (size_t i = c * kPatchChunk, hi = std::min(job.geometry.size(), i + kPatchChunk); i < hi; ++i)
+            if (m_patchRows[i].meets(row0, row1)) f(projectTriangle(job.map, job.geometry.patches[i].p), uint32_t(i));
+    }
+
+    /// Steps 1–3 for one stretch.
+    void process(const TransferJob& job, const Stretch& s, PatchIncoming& incoming) {
+        layOut(s);
+        rasterize(job, s);
+        orderVisitGather(job, s, incoming);
+    }
+
+    /// Where each chunk's fragments of the stretch go: the table's counts
+    /// become starts; the buffers take the stretch's size.
+    void layOut(const Stretch& s) {
+        ++m_stretches;
+        const size_t n = size_t(m_n);
+        m_chunkBegin.resize(m_chunks + 1);
+        size_t run = 0;
+        for (size_t c = 0; c < m_chunks; ++c) {
+            m_chunkBegin[c] = run;
+            uint32_t* cell = s.table->data() + c * n + size_t(s.cell0);
+            for (int k = 0; k < s.cells; ++k) {
+                const uint32_t count = cell[k];
+                cell[k] = uint32_t(run);
+                run += count;
+            }
+        }
+        m_chunkBegin[m_chunks] = run;
+        m_cellBase.resize(size_t(s.cells) + 1);
+        m_cellBase[0] = 0;
+        for (int k = 0; k < s.cells; ++k)
+            m_cellBase[size_t(k) + 1] = m_cellBase[size_t(k)] + (*s.totals)[size_t(s.cell0 + k)];
+        RB_CHECK(m_cellBase[size_t(s.cells)] == run);
+        fitExactly(m_fragments, run);
+        fitExactly(m_entries, run);
+        fitExactly(m_ends, s.end - s.begin);
+    }
+
+    void orderVisitGather(const TransferJob& job, const Stretch& s, PatchIncoming& incoming) {
+        orderCells(s);
+
+        m_begin = s.begin;
+        if (job.lineVisitor) {
+            auto t0 = std::chrono::steady_clock::now();
+            job.lineVisitor->visit(*this, s.begin, s.end);
+            m_visitSeconds += secondsSince(t0);
+        }
+        auto t1 = std::chrono::steady_clock::now();
+        gatherIncoming(job, m_fragments, m_chunkBegin, incoming);
+        m_gatherSeconds += secondsSince(t1);
+    }
+
+    /// Resizes to `size` with no growth slack, so that the capacity is the
+    /// largest stretch's: the budget, not twice it.
+    template <class T>
+    static void fitExactly(Buffer<T>& v, size_t size) {
+        if (v.capacity() < size) {
+            Buffer<T>().swap(v);
+            v.reserve(size);
+        }
+        v.resize(size);
+    }
+
+    /// Step 1: every fragment of the stretch into its place.
+    void rasterize(const TransferJob& job, const Stretch& s) {
+        const size_t n = size_t(m_n);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+            std::vector<uint32_t> cursor;
+            for (size_t c = r.begin(); c != r.end(); ++c) {
+                if (m_chunkBegin[c] == m_chunkBegin[c + 1]) continue;
+                const uint32_t* start = s.table->data() + c * n + size_t(s.cell0);
+                cursor.assign(start, start + s.cells);
+                const int base = s.rowCells ? s.row0 : s.cell0;
+                eachPatchIn(job, c, s.row0, s.row1, [&](const MapTriangle& tri, uint32_t id) {
+                    rasterizeTriangle(tri, m_n, s.row0, s.row1, [&](int x, int y, float depth) {
+                        const size_t pixel = size_t(y) * n + size_t(x);
+                        if (pixel < s.begin || pixel >= s.end) return;
+                        m_fragments[cursor[size_t((s.rowCells ? y : x) - base)]++] = {uint32_t(pixel), depth, id};
+                    });
+                });
+                // Every cell filled up to the next one's start: the counts held.
+                for (int k = 0; k < s.cells; ++k)
+                    RB_CHECK(cursor[size_t(k)] == (k + 1 < s.cells ? start[k + 1] : m_chunkBegin[c + 1]));
+            }
+        }, tbb::simple_partitioner());
+    }
+
+    /// Step 2, per block of cells.
+    void orderCells(const Stretch& s) {
+        const int blocks = (s.cells + kBandRows - 1) / kBandRows;
+        tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& r) {
+            for (int b = r.begin(); b != r.end(); ++b)
+                orderBlock(s, b * kBandRows, std::min(s.cells, (b + 1) * kBandRows));
+        }, tbb::simple_partitioner());
+    }
+
+    void orderBlock(const Stretch& s, int k0, int k1) {
+        const size_t n = size_t(m_n);
+        const size_t cellPixels = s.rowCells ? n : 1;
+        const size_t q0 = size_t(k0) * cellPixels, q1 = std::min(size_t(k1) * cellPixels, s.end - s.begin);
+        const auto fragments = [&](size_t c) {
+            const uint32_t* start = s.table->data() + c * n + size_t(s.cell0);
+            const size_t b = start[k0], e = k1 < s.cells ? start[k1] : m_chunkBegin[c + 1];
+            return std::span<LineFragment>(m_fragments).subspan(b, e - b);
+        };
+        uint32_t* ends = m_ends.data();
+        std::fill(ends + q0, ends + q1, 0u);
+        for (size_t c = 0; c < m_chunks; ++c)
+            for (const LineFragment& f : fragments(c)) ++ends[f.pixel - s.begin];
+        uint32_t run = uint32_t(m_cellBase[size_t(k0)]);
+        for (size_t q = q0; q < q1; ++q) {
+            const uint32_t count = ends[q];
+            ends[q] = run;
+            run += count;
+        }
+        // Scatter: ends[q] advances from the start of q's list to its end.
+        for (size_t c = 0; c < m_chunks; ++c)
+            for (LineFragment& f : fragments(c)) m_entries[ends[f.pixel - s.begin]++] = {f.depth, f.patch, &f};
+        uint32_t begin = uint32_t(m_cellBase[size_t(k0)]);
+        for (size_t q = q0; q < q1; ++q) {
+            const uint32_t end = ends[q];
+            LineHit* list = m_entries.data() + begin;
+            const uint32_t m = end - begin;
+            sortLine(list, m);
             for (uint32_t k = 0; k < m; ++k) {
                 list[k].fragment->pred = k > 0 ? list[k - 1].patch : kNoPatch;
                 list[k].fragment->succ = k + 1 < m ? list[k + 1].patch : kNoPatch;
@@ -156,20 +460,29 @@ private:
         }
     }
 
-    struct Chunk {
-        std::vector<LineFragment> raw;     // raster order
-        std::vector<LineFragment> byBand;  // grouped by band, patch order within a band
-        std::vector<uint32_t> bandStart;   // bands + 1 offsets into byBand
-        std::vector<uint32_t> cursor;
-    };
-    std::vector<Chunk> m_chunks;
-    std::vector<std::span<LineFragment>> m_fragments;  // byBand of each chunk, for the gather
-    std::vector<Band> m_bands;
+    const size_t m_budget;        ///< fragments of one stretch
+    const size_t m_budgetAtOnce;  ///< fragments of the map at once (with their raster-order copy)
+    uint64_t m_lastTotal = 0;     ///< fragments of the last map (so far, where it did not fit at once)
+    std::vector<std::vector<LineFragment>> m_raw;  ///< per chunk, at once: raster order
     int m_n = 0;
+    size_t m_chunks = 0;
+    std::vector<uint32_t> m_rowCount;    ///< per chunk and row: fragments, then (per stretch) starts
+    std::vector<uint64_t> m_rowTotal;    ///< per row
+    std::vector<uint32_t> m_pixelCount;  ///< the same per pixel of a row cut into spans
+    std::vector<uint64_t> m_pixelTotal;
+    std::vector<RowRange> m_patchRows, m_chunkRows;
+    std::vector<size_t> m_chunkBegin;    ///< the stretch's fragments of chunk c start at m_chunkBegin[c]
+    std::vector<uint64_t> m_cellBase;    ///< the stretch's lines of cell k start at m_cellBase[k]
+    Buffer<LineFragment> m_fragments;
+    Buffer<LineHit> m_entries;           ///< the stretch's lines, lattice point after lattice point
+    Buffer<uint32_t> m_ends;             ///< per lattice point of the stretch: the end of its line in m_entries
+    size_t m_begin = 0;                  ///< the stretch's first lattice point
+    int m_stretches = 0;
+    double m_gatherSeconds = 0, m_visitSeconds = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<VisibilityEngine> makeExactEngine() { return std::make_unique<ExactEngine>(); }
+std::unique_ptr<VisibilityEngine> makeExactEngine(size_t mapBytes) { return std::make_unique<ExactEngine>(mapBytes); }
 
 }  // namespace rb

@@ -39,7 +39,7 @@ EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, co
 size_t EyeEstimator::bytes() const {
     return m_items.samples.capacity() * sizeof(ItemSample) +
            (m_patchEye.capacity() + m_cornerEye.capacity()) * sizeof(Rgb) +
-           (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t);
+           (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t) + m_lineGathers.bytes();
 }
 
 Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const {
@@ -133,6 +133,26 @@ void EyeEstimator::buildCornerNeighbours() {
     for (const auto& l : lists) m_cornerList.insert(m_cornerList.end(), l.begin(), l.end());
 }
 
+LineVisitor* EyeEstimator::beginLineGather(const EyeGatherPass& gather) {
+    if (m_perPatch || !gather.lines) return nullptr;
+    const int S = m_items.samplesPerPixel, k = m_samplesPerIteration;
+    const int first = int((gather.round * int64_t(k)) % S);
+    const size_t pixels = m_items.pixels();
+    std::vector<PointGathers::Point>& points = m_lineGathers.points(pixels * size_t(k));
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 1024), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t p = r.begin(); p != r.end(); ++p)
+            for (int j = 0; j < k; ++j) {
+                const ItemSample& s = m_items.at((first + j) % S, p);
+                points[p * size_t(k) + size_t(j)] =
+                    s.patch == kNoPatch ? PointGathers::Point()
+                                        : PointGathers::Point{m_geometry.patches[s.patch].point(s.bary),
+                                                              m_geometry.frames[s.patch].n};
+            }
+    });
+    m_lineGathers.begin(*gather.lines);
+    return &m_lineGathers;
+}
+
 void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay, int64_t round,
                               std::vector<double>& sums, const EyeDirectPass& direct, const EyeGatherPass& gather,
                               const EyeFinalGatherPass& final) {
@@ -199,8 +219,7 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                 for (int j = 0; lines && !perPatch && j < k; ++j) {
                     const ItemSample& s = m_items.at((gatherFirst + j) % S, p);
                     if (s.patch == kNoPatch) continue;
-                    const Vec3 x = m_geometry.patches[s.patch].point(s.bary);
-                    const PointIncoming at = gatherAtPoint(*lines, x, m_geometry.frames[s.patch].n);
+                    const PointIncoming at = m_lineGathers.result(p * size_t(k) + size_t(j));
                     if (at.lines > 0)
                         C += phong(s, at.minus, at.plus, d, weight, twoWay) -
                              phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);

@@ -34,7 +34,7 @@ struct EyeDirectPass {
 /// iterations the pass runs in; the difference is much less noisy than P_line
 /// itself, because both halves see the same direction (docs/algorithms.md).
 struct EyeGatherPass {
-    const GatherLines* lines = nullptr;   ///< nullptr: no gather in this call
+    const GatherLines* lines = nullptr;   ///< nullptr: no gather in this call (else beginLineGather first)
     std::vector<double>* sums = nullptr;
     int64_t round = 0;                    ///< gather passes made before this one (its item-buffer samples)
 };
@@ -77,6 +77,14 @@ public:
                     std::vector<double>& sums, const EyeDirectPass& direct = {}, const EyeGatherPass& gather = {},
                     const EyeFinalGatherPass& final = {});
 
+    /// Starts gather pass `gather` at the visible points of its item-buffer
+    /// samples: returns what the transfer shows its lines to (TransferJob::
+    /// lineVisitor), or nullptr where the estimate reads no lines (per patch).
+    /// accumulate() then reads what the points gathered.
+    LineVisitor* beginLineGather(const EyeGatherPass& gather);
+    /// Seconds the last gather pass spent reading the transfer's lines.
+    double lineGatherSeconds() const { return m_lineGathers.seconds(); }
+
     int width() const { return m_items.width; }
     int height() const { return m_items.height; }
     size_t bytes() const;
@@ -93,6 +101,7 @@ private:
     bool m_perPatch = false;
     ItemBuffer m_items;
     int m_samplesPerIteration = 1;
+    PointGathers m_lineGathers;           ///< the gather pass's points, sample j of pixel p at p·k + j
     // Per-patch estimate (EyeEstimate::PerPatch).
     std::vector<Rgb> m_patchEye;          ///< Leye[i]
     std::vector<Rgb> m_cornerEye;         ///< smoothed value at corner 3i+k

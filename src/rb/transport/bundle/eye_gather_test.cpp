@@ -59,15 +59,21 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
         Vec3 d = uniformSphere(rng.next2D());
         if (std::fabs(d.z) < 0.5f) continue;  // keep the crossings short
         MapFrame map = makeMapFrame(d, geometry.center, geometry.radius, 512, kTwoPi * rng.next1D(), rng.next2D());
+        // The points gather while the transfer shows them the lines.
+        GatherLines g{map, geometry, radiance, env, 0.5f};
+        PointGathers gathers;
+        std::vector<PointGathers::Point>& points = gathers.points(50);
+        for (PointGathers::Point& p : points)
+            p = {Vec3(-0.9f + 1.8f * rng.next1D(), -0.9f + 1.8f * rng.next1D(), 0.0f), geometry.frames[0].n};
+        gathers.begin(g);
         PatchIncoming incoming;
         PhaseTimes times;
-        engine->transfer({geometry, map, radiance, env, true}, incoming, times);
-        GatherLines g{*engine->lines(), map, geometry, radiance, env, 0.5f};
+        engine->transfer({geometry, map, radiance, env, true, &gathers}, incoming, times);
         // The nearest line passes within δ/√2 of x: stay a few δ (and the
         // tilt's shift) away from every edge that could change the answer.
         const float margin = float(map.delta) * 4 / std::fabs(d.z) + 0.01f;
         for (int k = 0; k < 50; ++k) {
-            const Vec3 x(-0.9f + 1.8f * rng.next1D(), -0.9f + 1.8f * rng.next1D(), 0.0f);
+            const Vec3 x = points[size_t(k)].x;
             // Along -d (smaller depth) and +d from x: the first square crossed.
             auto seen = [&](float sign, bool& hit) {
                 int best = -1;
@@ -88,7 +94,7 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
             bool hitMinus, hitPlus;
             const int before = seen(-1, hitMinus), after = seen(+1, hitPlus);
             if (before == -2 || after == -2) continue;
-            const PointIncoming at = gatherAtPoint(g, x, geometry.frames[0].n);
+            const PointIncoming at = gathers.result(size_t(k));
             ASSERT_EQ(at.lines, 1);
             const float w = std::fabs(d.z);
             // Light going along +d reaches x from its predecessor, which sends L(+d).

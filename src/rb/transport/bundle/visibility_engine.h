@@ -25,6 +25,8 @@
 
 namespace rb {
 
+class LineVisitor;
+
 /// Everything one transfer reads.
 struct TransferJob {
     const PatchGeometry& geometry;
@@ -32,6 +34,7 @@ struct TransferJob {
     const PatchRadiance& radiance;   ///< L(±d) before the transfer
     Rgb environment;                 ///< radiance arriving from outside the scene
     bool twoWay = true;              ///< false: only light going along +d (I.plus stays 0)
+    LineVisitor* lineVisitor = nullptr;  ///< shown the ordered lines while they exist (exact engine)
 };
 
 struct LineFragment;
@@ -43,14 +46,31 @@ struct LineHit {
     LineFragment* fragment;  ///< the engine's own record of the hit
 };
 
-/// The global lines of the last transfer, kept until the next one, so that the
-/// eye can gather at its own points along the same lines (eye_gather.h).
+/// The ordered global lines of one stretch of the map: the lattice points
+/// (x, y) whose index y·N + x lies in [begin, end).
 class LineIndex {
 public:
     virtual ~LineIndex() = default;
-    /// Hits of the line through lattice point (x, y), 0 <= x, y < N, by depth.
+    /// Hits of the line through lattice point (x, y) of the stretch, by depth.
     virtual std::span<const LineHit> line(int x, int y) const = 0;
 };
+
+/// Reads the lines of a transfer while they exist, so that the eye can gather
+/// at its own points along the same lines (eye_gather.h). The exact engine
+/// keeps only a stretch of the map's lines at a time when they would not fit
+/// its scratch memory together (the depth complexity): visit() sees
+/// consecutive stretches [begin, end) of lattice-point indices y·N + x, in
+/// increasing order, that together cover the map, each once.
+class LineVisitor {
+public:
+    virtual ~LineVisitor() = default;
+    virtual void visit(const LineIndex& lines, size_t begin, size_t end) = 0;
+};
+
+/// The exact engine's scratch budget by default: about 7M fragments, which a
+/// 1024² map reaches at a depth complexity near 7 (ordinary scenes: 2–4), so
+/// that they are processed at once.
+inline constexpr size_t kDefaultMapBytes = size_t(256) << 20;
 
 class VisibilityEngine {
 public:
@@ -61,17 +81,23 @@ public:
     virtual std::string name() const = 0;
     /// Bytes of scratch memory held between iterations (fragment lists, buffers).
     virtual size_t scratchBytes() const = 0;
-    /// The lines of the last transfer, or nullptr where the engine keeps no
-    /// per-line order (the painter's id buffer forgets all but adjacent pairs).
-    virtual const LineIndex* lines() const { return nullptr; }
+    /// Whether transfer() shows TransferJob::lineVisitor the ordered lines;
+    /// false where the engine keeps no per-line order (the painter's id
+    /// buffer forgets all but adjacent pairs).
+    virtual bool ordersLines() const { return false; }
+    /// How many stretches the last transfer processed the map in (1: at once).
+    virtual int stretches() const { return 1; }
 };
 
-std::unique_ptr<VisibilityEngine> makeExactEngine();
+/// The exact engine's scratch: at most `mapBytes` of fragments and sorted
+/// lines at once (BundleOptions::mapMemory), except that one line is never
+/// split; the image is the same bits whatever the stretches.
+std::unique_ptr<VisibilityEngine> makeExactEngine(size_t mapBytes = kDefaultMapBytes);
 std::unique_ptr<VisibilityEngine> makePainterEngine();
 
 /// Patches per parallel task; fixed, so that results do not depend on threads.
 inline constexpr size_t kPatchChunk = 512;
-/// Raster rows per band of the exact engine's per-line ordering.
+/// Raster rows per task of the exact engine's per-line ordering.
 inline constexpr int kBandRows = 16;
 /// Marks "no patch": the line leaves the scene on that side.
 inline constexpr uint32_t kNoPatch = 0xffffffffu;
