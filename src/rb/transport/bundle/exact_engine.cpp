@@ -97,12 +97,12 @@ struct NoFill : std::allocator<T> {
 template <class T>
 using Buffer = std::vector<T, NoFill<T>>;
 
-/// A stretch of the map, cut into cells (rows, or pixels of one row), whose
-/// fragment counts per chunk a table holds.
+/// A stretch of the map, cut into cells (bands of rows, rows, or pixels of
+/// one row), whose fragment counts per chunk a table holds.
 struct Stretch {
     size_t begin, end;    ///< lattice-point indices y·N + x
     int row0, row1;       ///< rows [row0, row1) that it touches
-    bool rowCells;        ///< cells are rows [row0, row1); else pixels [cell0, cell0 + cells) of row0
+    int cellRows;         ///< rows per cell from row0; 0: cells are pixels [cell0, cell0 + cells) of row0
     int cell0, cells;
     std::vector<uint32_t>* table;          ///< counts per chunk (stride N), cells from cell0
     const std::vector<uint64_t>* totals;   ///< count per cell over the chunks
@@ -120,14 +120,12 @@ public:
         m_n = n;
         const size_t patches = job.geometry.size();
         m_chunks = (patches + kPatchChunk - 1) / kPatchChunk;
-        incoming.plus.assign(patches, Rgb());
-        incoming.minus.assign(patches, Rgb());
         m_stretches = 0;
         m_gatherSeconds = m_visitSeconds = 0;
         // At once when the last map fitted: an attempt that does not fit
         // costs up to its budget of rasterizing.
         if (m_lastTotal <= m_budgetAtOnce && rasterizeAtOnce(job, incoming)) {
-            finishTransfer(job, incoming, times, t0);
+            finishTransfer(times, t0);
             return;
         }
         countRows(job);
@@ -140,12 +138,11 @@ public:
             uint64_t total = m_rowTotal[size_t(y)];
             int y1 = y + 1;
             while (y1 < n && total + m_rowTotal[size_t(y1)] <= m_budget) total += m_rowTotal[size_t(y1++)];
-            process(job, {size_t(y) * size_t(n), size_t(y1) * size_t(n), y, y1, true, y, y1 - y, &m_rowCount,
-                          &m_rowTotal},
+            process(job, {size_t(y) * size_t(n), size_t(y1) * size_t(n), y, y1, 1, y, y1 - y, &m_rowCount, &m_rowTotal},
                     incoming);
             y = y1;
         }
-        finishTransfer(job, incoming, times, t0);
+        finishTransfer(times, t0);
     }
 
     std::string name() const override { return "exact"; }
@@ -181,13 +178,9 @@ private:
         bool meets(int row0, int row1) const { return lo < row1 && hi >= row0; }
     };
 
-    void finishTransfer(const TransferJob& job, PatchIncoming& incoming, PhaseTimes& times,
-                        std::chrono::steady_clock::time_point t0) {
-        auto t1 = std::chrono::steady_clock::now();
-        normalizeIncoming(job, incoming);
-        const double normalize = secondsSince(t1);
-        times.transfer += m_gatherSeconds + normalize;
-        times.raster += secondsSince(t0) - normalize - m_gatherSeconds - m_visitSeconds;
+    void finishTransfer(PhaseTimes& times, std::chrono::steady_clock::time_point t0) const {
+        times.transfer += m_gatherSeconds;
+        times.raster += secondsSince(t0) - m_gatherSeconds - m_visitSeconds;
     }
 
     /// The whole map as one stretch, in one rasterization, where its
@@ -227,12 +220,12 @@ private:
                 }
                 std::vector<LineFragment>& raw = m_raw[c];
                 raw.clear();
-                uint32_t* rows = m_rowCount.data() + c * n;
+                uint32_t* bands = m_rowCount.data() + c * n;
                 for (size_t k = 0; k < count; ++k) {
                     const uint32_t id = uint32_t(first + k);
                     rasterizeTriangle(tris[k], m_n, 0, m_n, [&](int x, int y, float depth) {
                         raw.push_back({uint32_t(y) * uint32_t(n) + uint32_t(x), depth, id});
-                        ++rows[y];
+                        ++bands[y / kBandRows];
                     });
                 }
                 total.fetch_sub(bound - raw.size(), std::memory_order_relaxed);
@@ -243,17 +236,21 @@ private:
             std::vector<std::vector<LineFragment>>().swap(m_raw);  // the stretches take the memory
             return false;
         }
-        m_rowTotal.assign(n, 0);
+        // Cells of a band of rows (the blocks the lines are ordered in): the
+        // copy writes to few places at a time.
+        const int bands = (m_n + kBandRows - 1) / kBandRows;
+        m_rowTotal.assign(size_t(bands), 0);
         for (size_t c = 0; c < m_chunks; ++c)
-            for (size_t y = 0; y < n; ++y) m_rowTotal[y] += m_rowCount[c * n + y];
-        const Stretch s{0, n * n, 0, m_n, true, 0, m_n, &m_rowCount, &m_rowTotal};
-        layOut(s);
+            for (size_t b = 0; b < size_t(bands); ++b) m_rowTotal[b] += m_rowCount[c * n + b];
+        const Stretch s{0, n * n, 0, m_n, kBandRows, 0, bands, &m_rowCount, &m_rowTotal};
+        layOut(s, m_budgetAtOnce);
+        const size_t bandPixels = size_t(kBandRows) * n;
         tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
             std::vector<uint32_t> cursor;
             for (size_t c = r.begin(); c != r.end(); ++c) {
                 const uint32_t* start = m_rowCount.data() + c * n;
-                cursor.assign(start, start + n);
-                for (const LineFragment& f : m_raw[c]) m_fragments[cursor[f.pixel / n]++] = f;
+                cursor.assign(start, start + bands);
+                for (const LineFragment& f : m_raw[c]) m_fragments[cursor[f.pixel / bandPixels]++] = f;
             }
         }, tbb::simple_partitioner());
         orderVisitGather(job, s, incoming);
@@ -319,7 +316,7 @@ private:
             int x1 = x + 1;
             while (x1 < m_n && total + m_pixelTotal[size_t(x1)] <= m_budget) total += m_pixelTotal[size_t(x1++)];
             process(job,
-                    {row + size_t(x), row + size_t(x1), y, y + 1, false, x, x1 - x, &m_pixelCount, &m_pixelTotal},
+                    {row + size_t(x), row + size_t(x1), y, y + 1, 0, x, x1 - x, &m_pixelCount, &m_pixelTotal},
                     incoming);
             x = x1;
         }
@@ -334,14 +331,15 @@ private:
 
     /// Steps 1–3 for one stretch.
     void process(const TransferJob& job, const Stretch& s, PatchIncoming& incoming) {
-        layOut(s);
+        layOut(s, m_budget);
         rasterize(job, s);
         orderVisitGather(job, s, incoming);
     }
 
     /// Where each chunk's fragments of the stretch go: the table's counts
-    /// become starts; the buffers take the stretch's size.
-    void layOut(const Stretch& s) {
+    /// become starts; the buffers take the stretch's size, with room to grow
+    /// up to `most` fragments.
+    void layOut(const Stretch& s, size_t most) {
         ++m_stretches;
         const size_t n = size_t(m_n);
         m_chunkBegin.resize(m_chunks + 1);
@@ -361,9 +359,9 @@ private:
         for (int k = 0; k < s.cells; ++k)
             m_cellBase[size_t(k) + 1] = m_cellBase[size_t(k)] + (*s.totals)[size_t(s.cell0 + k)];
         RB_CHECK(m_cellBase[size_t(s.cells)] == run);
-        fitExactly(m_fragments, run);
-        fitExactly(m_entries, run);
-        fitExactly(m_ends, s.end - s.begin);
+        fit(m_fragments, run, most);
+        fit(m_entries, run, most);
+        fit(m_ends, s.end - s.begin, s.end - s.begin);
     }
 
     void orderVisitGather(const TransferJob& job, const Stretch& s, PatchIncoming& incoming) {
@@ -376,17 +374,19 @@ private:
             m_visitSeconds += secondsSince(t0);
         }
         auto t1 = std::chrono::steady_clock::now();
-        gatherIncoming(job, m_fragments, m_chunkBegin, incoming);
+        const size_t lines = size_t(m_n) * size_t(m_n);
+        gatherIncoming(job, m_fragments, m_chunkBegin, s.begin == 0, s.end == lines, incoming);
         m_gatherSeconds += secondsSince(t1);
     }
 
-    /// Resizes to `size` with no growth slack, so that the capacity is the
-    /// largest stretch's: the budget, not twice it.
+    /// Resizes to `size`. A larger one takes a quarter more room, so that
+    /// the maps of the next directions seldom allocate again, but never more
+    /// than `most` (the budget bounds the capacity, not twice it).
     template <class T>
-    static void fitExactly(Buffer<T>& v, size_t size) {
+    static void fit(Buffer<T>& v, size_t size, size_t most) {
         if (v.capacity() < size) {
             Buffer<T>().swap(v);
-            v.reserve(size);
+            v.reserve(std::max(size, std::min(most, size + size / 4)));
         }
         v.resize(size);
     }
@@ -400,12 +400,14 @@ private:
                 if (m_chunkBegin[c] == m_chunkBegin[c + 1]) continue;
                 const uint32_t* start = s.table->data() + c * n + size_t(s.cell0);
                 cursor.assign(start, start + s.cells);
-                const int base = s.rowCells ? s.row0 : s.cell0;
+                RB_CHECK(s.cellRows <= 1);
+                const bool rowCells = s.cellRows == 1;
+                const int base = rowCells ? s.row0 : s.cell0;
                 eachPatchIn(job, c, s.row0, s.row1, [&](const MapTriangle& tri, uint32_t id) {
                     rasterizeTriangle(tri, m_n, s.row0, s.row1, [&](int x, int y, float depth) {
                         const size_t pixel = size_t(y) * n + size_t(x);
                         if (pixel < s.begin || pixel >= s.end) return;
-                        m_fragments[cursor[size_t((s.rowCells ? y : x) - base)]++] = {uint32_t(pixel), depth, id};
+                        m_fragments[cursor[size_t((rowCells ? y : x) - base)]++] = {uint32_t(pixel), depth, id};
                     });
                 });
                 // Every cell filled up to the next one's start: the counts held.
@@ -417,16 +419,17 @@ private:
 
     /// Step 2, per block of cells.
     void orderCells(const Stretch& s) {
-        const int blocks = (s.cells + kBandRows - 1) / kBandRows;
+        // Blocks of a band of rows, or of kBandRows pixels of a deep row.
+        const int per = s.cellRows > 0 ? std::max(1, kBandRows / s.cellRows) : kBandRows;
+        const int blocks = (s.cells + per - 1) / per;
         tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& r) {
-            for (int b = r.begin(); b != r.end(); ++b)
-                orderBlock(s, b * kBandRows, std::min(s.cells, (b + 1) * kBandRows));
+            for (int b = r.begin(); b != r.end(); ++b) orderBlock(s, b * per, std::min(s.cells, (b + 1) * per));
         }, tbb::simple_partitioner());
     }
 
     void orderBlock(const Stretch& s, int k0, int k1) {
         const size_t n = size_t(m_n);
-        const size_t cellPixels = s.rowCells ? n : 1;
+        const size_t cellPixels = s.cellRows > 0 ? size_t(s.cellRows) * n : 1;
         const size_t q0 = size_t(k0) * cellPixels, q1 = std::min(size_t(k1) * cellPixels, s.end - s.begin);
         const auto fragments = [&](size_t c) {
             const uint32_t* start = s.table->data() + c * n + size_t(s.cell0);
@@ -466,8 +469,8 @@ private:
     std::vector<std::vector<LineFragment>> m_raw;  ///< per chunk, at once: raster order
     int m_n = 0;
     size_t m_chunks = 0;
-    std::vector<uint32_t> m_rowCount;    ///< per chunk and row: fragments, then (per stretch) starts
-    std::vector<uint64_t> m_rowTotal;    ///< per row
+    std::vector<uint32_t> m_rowCount;    ///< per chunk and row (band, at once): fragments, then (per stretch) starts
+    std::vector<uint64_t> m_rowTotal;    ///< per row (band)
     std::vector<uint32_t> m_pixelCount;  ///< the same per pixel of a row cut into spans
     std::vector<uint64_t> m_pixelTotal;
     std::vector<RowRange> m_patchRows, m_chunkRows;

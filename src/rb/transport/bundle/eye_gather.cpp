@@ -156,52 +156,67 @@ size_t PointGathers::bytes() const {
 
 void PointGathers::begin(const GatherLines& g) {
     m_g = &g;
+    m_gathers.resize(m_points.size());  // set by the first visit
+    m_bucketed = false;
+    m_seconds = 0;
+}
+
+void PointGathers::bucket() {
+    // The points by their first row (counting sort), so that a stretch visits
+    // only those that may read it.
     const size_t count = m_points.size();
-    // Sized once (the pass's points stay as many), set in parallel below.
-    m_gathers.resize(count);
     m_firstRow.resize(count);
     m_lastRow.resize(count);
-    m_seconds = 0;
-    // Bucket the points by their first row (counting sort), so that a stretch
-    // visits only those that may read it.
-    const int n = g.map.n;
-    m_rowStart.assign(size_t(n) + 2, 0);
-    std::vector<int>& firstRow = m_firstRow;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1024), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
             m_gathers[i] = PointGather();
             Footprint f;
-            const bool reads = footprint(g, m_points[i].x, m_points[i].ng, f);
-            firstRow[i] = reads ? f.y0 : -1;
+            const bool reads = footprint(*m_g, m_points[i].x, m_points[i].ng, f);
+            m_firstRow[i] = reads ? f.y0 : -1;
             m_lastRow[i] = reads ? f.y1 : -1;
         }
     });
+    const int n = m_g->map.n;
+    m_rowStart.assign(size_t(n) + 2, 0);
     m_maxRows = 0;
     for (size_t i = 0; i < count; ++i)
-        if (firstRow[i] >= 0) {
-            ++m_rowStart[size_t(firstRow[i]) + 2];
-            m_maxRows = std::max(m_maxRows, m_lastRow[i] - firstRow[i] + 1);
+        if (m_firstRow[i] >= 0) {
+            ++m_rowStart[size_t(m_firstRow[i]) + 2];
+            m_maxRows = std::max(m_maxRows, m_lastRow[i] - m_firstRow[i] + 1);
         }
     for (int y = 0; y < n; ++y) m_rowStart[size_t(y) + 2] += m_rowStart[size_t(y) + 1];
     m_order.resize(m_rowStart[size_t(n) + 1]);
     for (size_t i = 0; i < count; ++i)
-        if (firstRow[i] >= 0) m_order[m_rowStart[size_t(firstRow[i]) + 1]++] = uint32_t(i);
+        if (m_firstRow[i] >= 0) m_order[m_rowStart[size_t(m_firstRow[i]) + 1]++] = uint32_t(i);
     // m_rowStart[y] is now where row y's points start.
+    m_bucketed = true;
 }
 
 void PointGathers::visit(const LineIndex& lines, size_t begin, size_t end) {
-    if (begin >= end || m_order.empty()) return;
     auto t0 = std::chrono::steady_clock::now();
     const size_t n = size_t(m_g->map.n);
-    const int firstRow = int(begin / n), lastRow = int((end - 1) / n);
-    const size_t lo = m_rowStart[size_t(std::max(0, firstRow - m_maxRows + 1))], hi = m_rowStart[size_t(lastRow) + 1];
-    tbb::parallel_for(tbb::blocked_range<size_t>(lo, hi, 256), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t k = r.begin(); k != r.end(); ++k) {
-            const uint32_t i = m_order[k];
-            if (m_lastRow[i] < firstRow) continue;
-            gatherAtPoint(*m_g, lines, begin, end, m_points[i].x, m_points[i].ng, m_gathers[i]);
-        }
-    });
+    if (!m_bucketed && begin == 0 && end == n * n) {
+        // The whole map at once (ordinary scenes): every point, once.
+        const size_t count = m_points.size();
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                m_gathers[i] = PointGather();
+                gatherAtPoint(*m_g, lines, begin, end, m_points[i].x, m_points[i].ng, m_gathers[i]);
+            }
+        });
+    } else if (begin < end) {
+        if (!m_bucketed) bucket();
+        const int firstRow = int(begin / n), lastRow = int((end - 1) / n);
+        const size_t lo = m_rowStart[size_t(std::max(0, firstRow - m_maxRows + 1))];
+        const size_t hi = m_rowStart[size_t(lastRow) + 1];
+        tbb::parallel_for(tbb::blocked_range<size_t>(lo, hi, 256), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t k = r.begin(); k != r.end(); ++k) {
+                const uint32_t i = m_order[k];
+                if (m_lastRow[i] < firstRow) continue;
+                gatherAtPoint(*m_g, lines, begin, end, m_points[i].x, m_points[i].ng, m_gathers[i]);
+            }
+        });
+    }
     m_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

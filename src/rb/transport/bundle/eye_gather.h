@@ -77,7 +77,8 @@ public:
     /// The points of the next gathers, `count` of them, for the caller to set,
     /// every one (Point(): no point); their storage is kept from gather to gather.
     std::vector<Point>& points(size_t count);
-    /// Starts the gathers at points() along g's map; g must outlive the transfer.
+    /// Starts the gathers at points() along g's map; g must outlive the
+    /// transfer, which must show it every stretch of the map.
     void begin(const GatherLines& g);
     void visit(const LineIndex& lines, size_t begin, size_t end) override;
     PointIncoming result(size_t i) const { return gatheredAt(*m_g, m_points[i].ng, m_gathers[i]); }
@@ -88,7 +89,11 @@ public:
     size_t bytes() const;
 
 private:
+    /// Before the first of several stretches: which rows each point reads.
+    void bucket();
+
     const GatherLines* m_g = nullptr;
+    bool m_bucketed = false;
     std::vector<Point> m_points;
     std::vector<PointGather> m_gathers;
     std::vector<uint32_t> m_order;     ///< points by the first map row they read

@@ -4,24 +4,44 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+
 namespace rb {
 
 void gatherIncoming(const TransferJob& job, std::span<const LineFragment> frags, std::span<const size_t> chunkBegin,
-                    PatchIncoming& incoming) {
+                    bool firstStretch, bool lastStretch, PatchIncoming& incoming) {
     const size_t n = job.geometry.size();
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
-    RB_CHECK(chunkBegin.size() == chunks + 1 && incoming.plus.size() == n && incoming.minus.size() == n);
+    RB_CHECK(chunkBegin.size() == chunks + 1);
+    if (firstStretch) {
+        incoming.plus.resize(n);
+        incoming.minus.resize(n);
+    }
+    RB_CHECK(incoming.plus.size() == n && incoming.minus.size() == n);
     const Rgb* Lplus = job.radiance.plus.data();
     const Rgb* Lminus = job.radiance.minus.data();
-    Rgb* Iplus = incoming.plus.data();
-    Rgb* Iminus = incoming.minus.data();
+    const float scale = float(job.map.pixelArea());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t c = r.begin(); c != r.end(); ++c) {
+            const size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
+            Rgb* Iplus = incoming.plus.data();
+            Rgb* Iminus = incoming.minus.data();
+            if (firstStretch) {
+                std::fill(Iplus + lo, Iplus + hi, Rgb());
+                std::fill(Iminus + lo, Iminus + hi, Rgb());
+            }
             for (const LineFragment& f : frags.subspan(chunkBegin[c], chunkBegin[c + 1] - chunkBegin[c])) {
                 // Light going along +d arrives from the predecessor: ωi = -d.
                 Iminus[f.patch] += f.pred == kNoPatch ? job.environment : Lplus[f.pred];
                 // Light going along -d arrives from the successor: ωi = +d.
                 if (job.twoWay) Iplus[f.patch] += f.succ == kNoPatch ? job.environment : Lminus[f.succ];
+            }
+            if (lastStretch) {
+                for (size_t i = lo; i < hi; ++i) {
+                    const float w = scale * job.geometry.invArea[i];
+                    Iplus[i] *= w;
+                    Iminus[i] *= w;
+                }
             }
         }
     }, tbb::simple_partitioner());

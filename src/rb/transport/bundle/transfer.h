@@ -25,17 +25,19 @@ inline constexpr size_t kExactBytesPerFragment = sizeof(LineFragment) + sizeof(L
 /// them from (up to twice their size as they grow).
 inline constexpr size_t kExactBytesPerFragmentAtOnce = kExactBytesPerFragment + 2 * sizeof(LineFragment);
 
-/// Adds the transfer along the lines of one stretch of the map to I:
+/// The transfer along the lines of one stretch of the map:
 /// frags[chunkBegin[c], chunkBegin[c + 1]) are the stretch's fragments of the
 /// patches of chunk c (kPatchChunk patches each), each patch's in raster
 /// order (row by row, x increasing). Per chunk (in parallel, writing only its
 /// own patches):
 ///   I_i(-d) += Σ_{fragments of i} L_pred(+d)   (environment if no pred)
 ///   I_i(+d) += Σ_{fragments of i} L_succ(-d)   (two-way only)
-/// From I = 0, stretch by stretch in map order, then normalizeIncoming: every
-/// I_i is the same sum in the same order as from the whole map at once.
+/// from I = 0 at the map's first stretch, times δ²/A_i after its last (pixel
+/// counts → projected area / A_i [SK98 eq. 31–33]). Stretch by stretch in map
+/// order, every I_i is the same sum in the same order as from the whole map
+/// at once.
 void gatherIncoming(const TransferJob& job, std::span<const LineFragment> frags, std::span<const size_t> chunkBegin,
-                    PatchIncoming& incoming);
+                    bool firstStretch, bool lastStretch, PatchIncoming& incoming);
 
 /// Multiplies I_i by δ²/A_i: pixel counts → projected area / A_i [SK98 eq. 31–33].
 void normalizeIncoming(const TransferJob& job, PatchIncoming& incoming);
