@@ -78,6 +78,21 @@ void BM_DefaultCornell256(benchmark::State& state) {
     measure(state, scene, settings, options);
 }
 
+/// The exact engine's scratch budget (BundleOptions::mapMemory): 50k
+/// patches, 512² map, the pure method (the transfer's share is largest).
+/// Args: budget in KiB (0 = the default: the map at once), threads. The
+/// image is the same whatever the budget.
+void BM_MapStretches(benchmark::State& state) {
+    const Scene& scene = cornell(50000);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(1)));
+    RenderSettings settings;
+    BundleOptions options;
+    options.mapResolution = 512;
+    options.direct = BundleOptions::Direct::Bundle;
+    options.mapMemory = float(double(state.range(0)) / 1024.0);
+    measure(state, scene, settings, options);
+}
+
 void report(benchmark::State& state, const BundleIteration& it, int64_t n) {
     const PhaseTimes& t = it.times();
     state.counters["patches"] = double(it.geometry().size());
@@ -89,6 +104,7 @@ void report(benchmark::State& state, const BundleIteration& it, int64_t n) {
     state.counters["it/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
     state.counters["B/patch"] = it.bytesPerPatch();
     state.counters["scratchMB"] = double(it.engineScratchBytes()) / 1e6;
+    state.counters["stretches"] = double(it.mapStretches());  // the last iteration's
 }
 
 BENCHMARK(BM_DefaultCornell256)
@@ -103,6 +119,13 @@ BENCHMARK(BM_BundleIteration)
     ->ArgsProduct({{10000, 50000}, {1, 2}, {0, 1}, {1}, {0, 1}, {0}})
     ->Args({50000, 2, 0, 0, 0, 0})
     ->ArgsProduct({{50000}, {2}, {0}, {1}, {0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
+
+BENCHMARK(BM_MapStretches)
+    ->ArgNames({"mapKiB", "threads"})
+    ->ArgsProduct({{0, 32768, 8192, 1024, 128}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);
