@@ -12,7 +12,6 @@
 
 #include <tbb/global_control.h>
 
-#include <csignal>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -110,7 +109,7 @@ int ConvergeCommand::run() {
     const InterruptGuard interrupts;
     auto interrupted = [&](int signal, const char* during) {
         std::fprintf(stderr, "raybundle: interrupted by %s during %s; nothing more written\n",
-                     signal == SIGINT ? "SIGINT" : "SIGTERM", during);
+                     interruptName(signal), during);
         return 128 + signal;
     };
     Film ref;

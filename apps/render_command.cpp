@@ -16,7 +16,6 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -151,7 +150,7 @@ int RenderCommand::run() {
         std::string what = wrote.empty() ? "nothing written" : "wrote " + wrote;
         if (!progressive) what += std::string(wrote.empty() ? " " : "; no image ") + "(--write-every-seconds keeps partial images)";
         std::fprintf(stderr, "raybundle: interrupted by %s after %lld %s; %s\n",
-                     stats.signal == SIGINT ? "SIGINT" : "SIGTERM", (long long)stats.iterations,
+                     interruptName(stats.signal), (long long)stats.iterations,
                      integrator->unitName().c_str(), what.c_str());
         return 128 + stats.signal;
     }

@@ -31,4 +31,6 @@ InterruptGuard::~InterruptGuard() {
 
 int interruptSignal() { return g_signal.load(std::memory_order_relaxed); }
 
+const char* interruptName(int signal) { return signal == SIGINT ? "SIGINT" : "SIGTERM"; }
+
 }  // namespace rb

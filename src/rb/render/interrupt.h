@@ -18,4 +18,7 @@ public:
 /// The signal that asked to stop (SIGINT or SIGTERM), 0 if none.
 int interruptSignal();
 
+/// "SIGINT" or "SIGTERM", for the line that says why a command stopped.
+const char* interruptName(int signal);
+
 }  // namespace rb
