@@ -12,6 +12,7 @@
 #include "rb/bsdf/test_cases.h"
 #include "rb/sampling/rng.h"
 #include "rb/sampling/warp.h"
+#include "rb/testing/statistics.h"
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,7 @@ TEST(Energy, AlbedoIsAtMostOneAndMatchesNumericalIntegration) {
     for (const auto& c : test::allBsdfCases()) {
         TransportMode mode = c.bsdf->transmits() ? TransportMode::Importance : TransportMode::Radiance;
         double worst = 0, worstZ = 0;
+        std::vector<test::Comparison> checks;
         for (float side : {1.0f, -1.0f}) {
             for (int k = 0; k < 32; ++k) {
                 float cosO = side * (float(k) + 0.5f) / 32.0f;
@@ -93,12 +95,16 @@ TEST(Energy, AlbedoIsAtMostOneAndMatchesNumericalIntegration) {
                     EXPECT_LE(a[ch], c.bsdf->maxAlbedo()) << c.name;
                     worst = std::max(worst, std::fabs(double(a[ch]) - e.mean[ch]) / e.mean[ch]);
                     worstZ = std::max(worstZ, std::fabs(double(a[ch]) - e.mean[ch]) / e.se[ch]);
+                    checks.push_back({c.name + " cos=" + std::to_string(cosO) + " ch=" + std::to_string(ch),
+                                      e.mean[ch], e.se[ch]});
                 }
             }
         }
         RecordProperty(c.name + "_worst_rel_error", std::to_string(worst));
         std::printf("[ energy ] %-10s max |albedo()-integral|/integral = %.4f, max |z| = %.1f\n",
                     c.name.c_str(), worst, worstZ);
+        // Power, beside the table's 1%: albedos under 1% (a dark channel) are not asserted.
+        test::expectResolves(test::weakest(checks, 0.01), kSigmas);
     }
 }
 

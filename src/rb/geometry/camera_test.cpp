@@ -3,6 +3,7 @@
 #include "rb/core/frame.h"
 #include "rb/core/math.h"
 #include "rb/sampling/rng.h"
+#include "rb/testing/statistics.h"
 
 #include <gtest/gtest.h>
 
@@ -110,13 +111,17 @@ void expectImportanceIntegratesToPixelCount(const CameraDesc& desc) {
         sumSq[size_t(by * kBlocks + bx)] += f * f;
     }
     double pixelsPerBlock = double(desc.width) * double(desc.height) / (kBlocks * kBlocks);
-    auto expectMean = [](double s, double sSq, double expected, const std::string& what) {
+    std::vector<test::Comparison> blocks;
+    auto expectMean = [&](double s, double sSq, double expected, const std::string& what) {
         double mean = s / kSamples;
         double stdError = std::sqrt((sSq / kSamples - mean * mean) / kSamples);
         EXPECT_NEAR(mean, expected, 4.0 * stdError) << what;
+        blocks.push_back({what, expected, stdError});
     };
     for (size_t b = 0; b < sum.size(); ++b) expectMean(sum[b], sumSq[b], pixelsPerBlock, "block " + std::to_string(b));
+    test::expectResolves(test::weakest(blocks), 4.0);
     expectMean(all, allSq, double(desc.width) * double(desc.height), "whole cone");
+    test::expectResolves(blocks.back(), 4.0);
 }
 
 TEST(Camera, ImportanceIsZeroOutsideTheFilm) {

@@ -1,5 +1,6 @@
 #include "rb/core/error.h"
 #include "rb/sampling/sequences.h"
+#include "rb/testing/statistics.h"
 
 #include <gtest/gtest.h>
 
@@ -347,6 +348,7 @@ TEST(Sequences, MarginalMeansAreOneHalfWithinFiveSigma) {
         EXPECT_NEAR(sx / n, 0.5, tol) << name;
         EXPECT_NEAR(sy / n, 0.5, tol) << name;
     }
+    test::expectResolves({"marginal mean", 0.5, 1.0 / std::sqrt(12.0 * n)}, 5);
 }
 
 TEST(Sequences, UnknownNameThrowsInputErrorListingValidNames) {
@@ -397,7 +399,8 @@ TEST(EpochStrata, EveryEpochOfEveryStreamVisitsEachStratumOnce) {
 TEST(EpochStrata, SuccessivePointsAreIndependentAndBothEndsOfAnAxisEqual) {
     // Exact pair uniformity means that two successive points share an axis
     // stratum with probability 1/K; a single stream would never (probability 0).
-    const int side = 8, K = side * side, n = 200000;
+    // n = 800k: the shared stratum's count (n/K = 12500) is then known to ±4.5% at 5σ.
+    const int side = 8, K = side * side, n = 800000;
     EpochStrataSequence seq(11, side, 3);
     Vec2 prev = seq.next2D();
     int same = 0, lower = 0;
@@ -409,8 +412,10 @@ TEST(EpochStrata, SuccessivePointsAreIndependentAndBothEndsOfAnAxisEqual) {
     }
     const double q = 1.0 / K, sdSame = std::sqrt(n * q * (1 - q)), sdHalf = std::sqrt(n * 0.25);
     EXPECT_NEAR(double(same), n * q, 5 * sdSame);
-    EXPECT_GT(double(same), n * q - 5 * sdSame);  // power: 0 (one stream) is 27 sd away
+    EXPECT_GT(double(same), n * q - 5 * sdSame);  // 0 (one stream) is 113 sd away
     EXPECT_NEAR(double(lower), n * 0.5, 5 * sdHalf);
+    test::expectResolves({"successive points in one stratum", n * q, sdSame}, 5);
+    test::expectResolves({"lower hemisphere", n * 0.5, sdHalf}, 5);
     EpochStrataSequence single(11, side, 1);
     prev = single.next2D();
     int sameSingle = 0;

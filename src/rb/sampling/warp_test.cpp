@@ -1,23 +1,50 @@
 #include "rb/sampling/rng.h"
 #include "rb/sampling/warp.h"
+#include "rb/testing/statistics.h"
 
 #include <gtest/gtest.h>
 
 namespace rb {
 
-// Each warp must integrate a known function correctly: E[f/pdf] = ∫f.
-// With N = 200k samples the standard error of these integrands is < 0.005.
-TEST(Warp, CosineHemisphereIntegratesCosineToPi) {
+// Each warp must integrate a known function correctly: E[f/pdf] = ∫f, with
+// the standard error from the samples' own spread. An integrand proportional
+// to the pdf would have zero variance and pass for any distribution, so each
+// test integrates one that is not.
+
+/// Mean and standard error of n values of f.
+template <class F>
+test::MeanAndError sampleMean(int n, F f) {
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+        const double x = f();
+        sum += x;
+        sum2 += x * x;
+    }
+    const double mean = sum / n;
+    return {mean, std::sqrt(std::max(0.0, sum2 / n - mean * mean) / (n - 1))};
+}
+
+// ∫ cos²θ dω = 2π/3 over the hemisphere: f/pdf = π cos θ, variance π²/18.
+// A uniform hemisphere instead gives π/2 (-25%); pdf ∝ cos²θ gives 3π/4 (+12%).
+// And the azimuth: ∫ cos θ (1 + sin θ cos φ) dω = π, which a warp that
+// favoured one side of the x axis would miss.
+TEST(Warp, CosineHemisphereIntegratesCosineSquaredToTwoPiOverThree) {
     Rng rng(1);
     const int n = 200000;
-    double sum = 0;
-    for (int i = 0; i < n; ++i) {
+    const test::MeanAndError cos2 = sampleMean(n, [&] {
         Vec3 w = cosineHemisphere(rng.next2D());
-        ASSERT_NEAR(length(w), 1.0f, 1e-4f);
-        ASSERT_GE(w.z, 0.0f);
-        sum += double(w.z / cosineHemispherePdf(w.z));
-    }
-    EXPECT_NEAR(sum / n, double(kPi), 1e-4);  // f/pdf is constant: zero variance
+        EXPECT_NEAR(length(w), 1.0f, 1e-4f);
+        EXPECT_GE(w.z, 0.0f);
+        return double(w.z * w.z / cosineHemispherePdf(w.z));
+    });
+    const test::MeanAndError side = sampleMean(n, [&] {
+        Vec3 w = cosineHemisphere(rng.next2D());
+        return double(w.z * (1 + w.x) / cosineHemispherePdf(w.z));
+    });
+    EXPECT_NEAR(cos2.mean, 2 * double(kPi) / 3, 5 * cos2.stdError);
+    EXPECT_NEAR(side.mean, double(kPi), 5 * side.stdError);
+    test::expectResolves({"∫cos² dω", 2 * double(kPi) / 3, cos2.stdError}, 5);
+    test::expectResolves({"∫cos (1 + x) dω", double(kPi), side.stdError}, 5);
 }
 
 TEST(Warp, UniformSphereHasZeroMeanAndCoversBothHemispheres) {
@@ -35,6 +62,8 @@ TEST(Warp, UniformSphereHasZeroMeanAndCoversBothHemispheres) {
     EXPECT_NEAR(sx / n, 0.0, 5 * 0.577 / std::sqrt(n));
     EXPECT_NEAR(sz2 / n, 1.0 / 3.0, 5 * 0.3 / std::sqrt(n));
     EXPECT_NEAR(double(up) / n, 0.5, 5 * 0.5 / std::sqrt(n));
+    test::expectResolves({"E[z²]", 1.0 / 3.0, 0.3 / std::sqrt(n)}, 5);
+    test::expectResolves({"upper share", 0.5, 0.5 / std::sqrt(n)}, 5);
 }
 
 TEST(Warp, UniformTriangleStaysInsideAndHasCentroidMean) {
@@ -53,6 +82,7 @@ TEST(Warp, UniformTriangleStaysInsideAndHasCentroidMean) {
     double tol = 5 * std::sqrt(1.0 / 18.0 / n);
     EXPECT_NEAR(s1 / n, 1.0 / 3.0, tol);
     EXPECT_NEAR(s2 / n, 1.0 / 3.0, tol);
+    test::expectResolves({"centroid", 1.0 / 3.0, std::sqrt(1.0 / 18.0 / n)}, 5);
 }
 
 TEST(Rng, SameSeedAndStreamReproduce) {
