@@ -23,16 +23,20 @@ constexpr int kRes = 32;
 // Image means per channel of K renders with independent seeds; their spread
 // gives the standard error of each estimator (K - 1 = 15 degrees of freedom).
 constexpr int kSeeds = 16;
-constexpr int kSppPerSeed = 16;
+/// Per seed. BSDF sampling alone has about four times the variance per
+/// sample of NEE with MIS here, so it gets the larger share: the standard
+/// error of the difference, dominated by it, then resolves ±5% of the dimmest
+/// channel (16 spp each resolved ±6%).
+constexpr int kNeeSpp = 16, kBsdfSpp = 44;
 // k = 4 combined standard errors: with ~30 degrees of freedom P(|t| > 4) < 1e-3.
 constexpr double kSigmas = 4.0;
 
-std::array<test::MeanAndError, 4> seedStatistics(const Scene& scene, bool nee, uint64_t firstSeed) {
+std::array<test::MeanAndError, 4> seedStatistics(const Scene& scene, bool nee, uint64_t firstSeed, int spp) {
     PathTracerOptions options;
     options.nee = nee;
     std::array<std::vector<double>, 4> perSeed;
     for (int s = 0; s < kSeeds; ++s) {
-        Film film = test::renderPath(scene, firstSeed + uint64_t(s), kSppPerSeed, options);
+        Film film = test::renderPath(scene, firstSeed + uint64_t(s), spp, options);
         std::array<double, 4> m = test::channelMeans(film);
         for (size_t k = 0; k < 4; ++k) perSeed[k].push_back(m[k]);
     }
@@ -42,17 +46,19 @@ std::array<test::MeanAndError, 4> seedStatistics(const Scene& scene, bool nee, u
 }
 
 void expectNeeAndBsdfAgree(const Scene& scene) {
-    auto withNee = seedStatistics(scene, true, 100);
-    auto bsdfOnly = seedStatistics(scene, false, 200);
+    auto withNee = seedStatistics(scene, true, 100, kNeeSpp);
+    auto bsdfOnly = seedStatistics(scene, false, 200, kBsdfSpp);
+    std::vector<test::Comparison> channels;
     for (size_t k = 0; k < 4; ++k) {
-        SCOPED_TRACE(k < 3 ? "channel " + std::to_string(k) : std::string("channel average"));
+        const std::string channel = k < 3 ? "channel " + std::to_string(k) : std::string("channel average");
+        SCOPED_TRACE(channel);
         double se = std::hypot(withNee[k].stdError, bsdfOnly[k].stdError);
-        // Power: the comparison must resolve a 10% difference.
-        EXPECT_LT(kSigmas * se, 0.1 * withNee[k].mean);
+        channels.push_back({"NEE against BSDF sampling, " + channel, withNee[k].mean, se});
         EXPECT_NEAR(withNee[k].mean, bsdfOnly[k].mean, kSigmas * se);
-        // NEE with MIS is the point of the exercise: it must not be noisier.
-        EXPECT_LT(withNee[k].stdError, bsdfOnly[k].stdError);
+        // NEE with MIS is the point of the exercise: it must not be noisier per sample.
+        EXPECT_LT(withNee[k].stdError * std::sqrt(double(kNeeSpp)), bsdfOnly[k].stdError * std::sqrt(double(kBsdfSpp)));
     }
+    test::expectResolves(test::weakest(channels), kSigmas);
 }
 
 bool hasBuiltin(const std::string& name) {

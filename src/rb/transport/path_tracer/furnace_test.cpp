@@ -17,7 +17,8 @@ namespace {
 // (1024 pixels: the error estimate itself is good to ~2%). k = 4 standard errors.
 constexpr double kSigmas = 4.0;
 constexpr int kRes = 32;
-constexpr int kSpp = 32;
+/// 16: at 32 the weakest channel resolved ±0.7–1.8%.
+constexpr int kSpp = 16;
 
 void expectFurnace(float albedo, float emission, bool nee) {
     SCOPED_TRACE("albedo=" + std::to_string(albedo) + " emission=" + std::to_string(emission) +
@@ -29,16 +30,19 @@ void expectFurnace(float albedo, float emission, bool nee) {
     Film film = test::renderPath(*scene, 7, kSpp, options);
     ASSERT_TRUE(film.allFinite());
     const double expected = double(emission) / (1.0 - double(albedo));
+    std::vector<test::Comparison> channels;
     for (int k = 0; k < 4; ++k) {
         std::vector<double> values;
         values.reserve(film.size());
         for (const Rgb& c : film.pixels()) values.push_back(k < 3 ? double(c[k]) : double(c.average()));
         test::MeanAndError m = test::meanAndError(values);
         SCOPED_TRACE(k < 3 ? "channel " + std::to_string(k) : std::string("channel average"));
-        // Power: the test must be able to see a 5% error at all.
-        EXPECT_LT(kSigmas * m.stdError, 0.05 * expected);
         EXPECT_NEAR(m.mean, expected, kSigmas * m.stdError);
+        channels.push_back({"albedo " + std::to_string(albedo) + (nee ? " nee" : " bsdf-only") +
+                                (k < 3 ? " channel " + std::to_string(k) : std::string(" channel average")),
+                            expected, m.stdError});
     }
+    test::expectResolves(test::weakest(channels), kSigmas);
 }
 
 }  // namespace
