@@ -104,15 +104,19 @@ std::unique_ptr<Scene> allMaterials() {
                                    base->environment());
 }
 
-/// Tolerances of one comparison: relative, per wall mean and for the image's relative L1.
+/// Tolerances of one comparison: relative, per wall mean and for the image's
+/// relative L1; and the widest bias the weakest wall's 4σ may let through.
 struct Criteria {
-    double wall, l1;
+    double wall, l1, power;
 };
 // Diffuse Cornell box: the brief's criteria. Glossy/metal/glass: the gold block and
 // the glass are noisier for both estimators at the same cost, so the stated
 // tolerances are looser there (5% per wall, 7.5% L1; measured figures in the report).
-constexpr Criteria kDiffuse{kWallTolerance, kL1Tolerance};
-constexpr Criteria kMaterials{0.05, 0.075};
+// Its power too, the one exception to 5% (docs/reliability.md, "Test power"):
+// the rough glass block's light-traced mean resolved ±8.8–9.4% at 4σ, and ±5%
+// would take four times the light iterations (about 150 s more under ASan).
+constexpr Criteria kDiffuse{kWallTolerance, kL1Tolerance, test::kPowerLimit};
+constexpr Criteria kMaterials{0.05, 0.075, 0.10};
 
 /// Channel-average relative L1 of (a - b) against `ref`.
 double relativeL1(const Film& a, const Film& b, const Film& ref) {
@@ -144,6 +148,7 @@ void expectAgreement(const Scene& scene, test::LightMethod method, const Renders
     Renders light = renderLightReplicas(scene, method);
     ASSERT_TRUE(light.average.allFinite());
 
+    std::vector<test::Comparison> walls;
     for (size_t obj = 0; obj < scene.objects().size(); ++obj) {
         auto inObject = [&](int x, int y) { return ids[size_t(y) * kRes + size_t(x)] == int(obj); };
         int64_t count = 0;
@@ -166,7 +171,9 @@ void expectAgreement(const Scene& scene, test::LightMethod method, const Renders
         // (t with ~14 degrees of freedom: P(|t| > 4) ≈ 0.0013).
         EXPECT_NEAR(l.mean, p.mean, criteria.wall * p.mean);
         EXPECT_NEAR(l.mean, p.mean, 4 * se);
+        walls.push_back({scene.objects()[obj].name, p.mean, se});
     }
+    test::expectResolves(test::weakest(walls), 4, criteria.power);
     double l1 = relativeL1(light.average, path.average, path.average);
     std::printf("  relative L1 light vs path: %.4f (noise floor %.4f)\n", l1, noiseFloorL1(light, path));
     EXPECT_LT(l1, criteria.l1);

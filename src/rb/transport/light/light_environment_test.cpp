@@ -56,10 +56,14 @@ TEST(LightEnvironment, PlaneUnderTheSkyReflectsRhoTimesLe) {
         test::MeanAndError m = lightMean(method, *scene, 20);
         std::printf("  %s: %.5f ± %.5f (expected %.5f)\n",
                     method == test::LightMethod::SingleRay ? "light" : "lighttrace", m.mean, m.stdError, expected);
-        EXPECT_LT(kSigmas * m.stdError, 0.03 * expected);
         EXPECT_NEAR(m.mean, expected, kSigmas * m.stdError);
+        test::expectResolves({std::string(method == test::LightMethod::SingleRay ? "light" : "lighttrace") +
+                                  " under the sky",
+                              expected, m.stdError},
+                             kSigmas);
     }
     test::MeanAndError p = pathMean(*scene, 16);
+    // Cosine sampling makes the path tracer's estimate here exact (zero variance).
     EXPECT_NEAR(p.mean, expected, kSigmas * p.stdError + 1e-6);
 }
 
@@ -73,9 +77,12 @@ TEST(LightEnvironment, OpenBoxUnderTheSkyAgreesWithPathTracer) {
                     method == test::LightMethod::SingleRay ? "light" : "lighttrace", l.mean, l.stdError, p.mean,
                     p.stdError);
         // Power: missing the bounced sky light (about a third here) or the sky
-        // altogether would be far outside; the test resolves 3%.
-        EXPECT_LT(kSigmas * se, 0.03 * p.mean);
+        // altogether would be far outside.
         EXPECT_NEAR(l.mean, p.mean, kSigmas * se);
+        test::expectResolves({std::string(method == test::LightMethod::SingleRay ? "light" : "lighttrace") +
+                                  " against the path tracer in the open box",
+                              p.mean, se},
+                             kSigmas);
     }
 }
 

@@ -5,6 +5,7 @@
 // cos³/cos⁴ mistake visible as a centre/border difference.
 #include "rb/sampling/sequences.h"
 #include "rb/scene/loader.h"
+#include "rb/testing/centre_view.h"
 #include "rb/transport/light/light_test_util.h"
 #include "rb/transport/light/single_ray.h"
 #include "rb/transport/path_tracer/path_tracer.h"
@@ -27,7 +28,8 @@ constexpr int kRes = 16;
 // of freedom). k = 5: P(|t_7| > 5) ≈ 0.0016 per comparison.
 constexpr int kSeeds = 8;
 constexpr double kSigmas = 5.0;
-constexpr int kIterations = 20;
+/// 10: at 20 the weakest region resolved ±0.5–1.2%.
+constexpr int kIterations = 10;
 
 struct FurnaceCase {
     double albedo, emission;
@@ -36,12 +38,7 @@ struct FurnaceCase {
 std::unique_ptr<Scene> furnace(const FurnaceCase& c) {
     std::string name = "furnace:albedo=" + std::to_string(c.albedo) + ",emission=" + std::to_string(c.emission);
     auto scene = loadScene(name);
-    CameraDesc desc;
-    desc.position = scene->bounds().center();
-    desc.lookAt = desc.position + Vec3(0.3f, 0.2f, 1.0f);
-    desc.vfovDegrees = 90.0f;
-    desc.width = desc.height = kRes;
-    scene->setCamera(Camera(desc));
+    scene->setCamera(test::centreView(*scene, 90.0f, kRes));
     return scene;
 }
 
@@ -80,14 +77,15 @@ void expectFurnace(test::LightMethod method, const FurnaceCase& c, int raysPerIt
         const char* name;
         test::MeanAndError e;
     };
+    std::vector<test::Comparison> regions;
     for (const Region& r : {Region{"all", test::meanAndError(all)}, Region{"centre", test::meanAndError(inner)},
                             Region{"border", test::meanAndError(outer)}}) {
         SCOPED_TRACE(r.name);
         std::printf("  %-6s mean %.5f ± %.5f (expected %.5f)\n", r.name, r.e.mean, r.e.stdError, expected);
-        // Power: the test must resolve a 3% error.
-        EXPECT_LT(kSigmas * r.e.stdError, 0.03 * expected);
         EXPECT_NEAR(r.e.mean, expected, kSigmas * r.e.stdError);
+        regions.push_back({std::string("furnace ") + r.name, expected, r.e.stdError});
     }
+    test::expectResolves(test::weakest(regions), kSigmas);
 }
 
 }  // namespace
@@ -141,7 +139,7 @@ TEST(LightChain, DStepCountsFromTheFirstWalkStartAfterBurnIn) {
 TEST(LightFurnace, SingleRayFromRandomSequencesMatchesLeOverOneMinusRho) {
     const FurnaceCase c{0.5, 0.5};
     auto scene = furnace(c);
-    const int rays = 16000;
+    const int rays = 4000;  // 16000 resolved ±0.4–0.6%
     for (const char* name : {"pcg", "drand48"}) {
         SCOPED_TRACE(name);
         std::vector<double> all;
@@ -152,7 +150,7 @@ TEST(LightFurnace, SingleRayFromRandomSequencesMatchesLeOverOneMinusRho) {
             options.raysPerIteration = rays;
             auto integrator = makeSingleRayIntegrator(*scene, settings, options, makeSequence(name, settings.seed));
             for (int i = 0; i < kIterations; ++i) integrator->iterate(i);
-            EXPECT_NE(integrator->describe().find(std::string("1 chain x 16000")), std::string::npos)
+            EXPECT_NE(integrator->describe().find(std::string("1 chain x 4000")), std::string::npos)
                 << integrator->describe();
             all.push_back(test::regionMean(integrator->image(), [](int, int) { return true; }));
         }
@@ -161,8 +159,8 @@ TEST(LightFurnace, SingleRayFromRandomSequencesMatchesLeOverOneMinusRho) {
         const double expected = le / (1 - rho) - le * rho * rho / ((1 - rho) * (1 - rho) * steps);
         test::MeanAndError e = test::meanAndError(all);
         std::printf("  %-8s mean %.5f ± %.5f (expected %.5f)\n", name, e.mean, e.stdError, expected);
-        EXPECT_LT(kSigmas * e.stdError, 0.03 * expected);
         EXPECT_NEAR(e.mean, expected, kSigmas * e.stdError);
+        test::expectResolves({std::string("furnace from ") + name, expected, e.stdError}, kSigmas);
     }
 }
 
@@ -200,12 +198,8 @@ TEST(LightFurnace, SmoothShadingNormalsAgreeWithPathTracerThroughAdjointCorrecti
             Vec3 radial = normalize(centre - p.p[k]);
             p.n[k] = dot(radial, p.ng) > 0 ? radial : -radial;
         }
-    CameraDesc desc;
-    desc.position = centre;
-    desc.lookAt = centre + Vec3(0.3f, 0.2f, 1.0f);
-    desc.vfovDegrees = 90.0f;
-    desc.width = desc.height = kRes;
-    Scene scene("smooth-furnace", Camera(desc), base->materials(), base->objects(), patches, base->environment());
+    Scene scene("smooth-furnace", test::centreView(*base, 90.0f, kRes), base->materials(), base->objects(), patches,
+                base->environment());
 
     auto mean = [](const Film& f) { return test::regionMean(f, [](int, int) { return true; }); };
     std::vector<double> path, single, trace;
@@ -227,9 +221,10 @@ TEST(LightFurnace, SmoothShadingNormalsAgreeWithPathTracerThroughAdjointCorrecti
         test::MeanAndError l = test::meanAndError(values);
         double se = std::sqrt(p.stdError * p.stdError + l.stdError * l.stdError);
         std::printf("  %-10s %.5f ± %.5f  path %.5f ± %.5f\n", name, l.mean, l.stdError, p.mean, p.stdError);
-        // Power: the 0.006 that a missing correction costs must be resolved at 4σ.
+        // Power: the 0.006 (0.6%) that a missing correction costs must be resolved at 4σ.
         EXPECT_LT(4 * se, 0.006);
         EXPECT_NEAR(l.mean, p.mean, kSigmas * se);
+        test::expectResolves({std::string(name) + " against the path tracer", p.mean, se}, kSigmas);
     }
 }
 
