@@ -1,6 +1,10 @@
 #pragma once
 // Helpers shared by the bundle module's statistical tests.
 
+#include "rb/scene/builder.h"
+#include "rb/scene/builtin/builtin_scenes.h"
+#include "rb/scene/loader.h"
+#include "rb/testing/centre_view.h"
 #include "rb/transport/bundle/bundle_iteration.h"
 
 #include <algorithm>
@@ -9,6 +13,32 @@
 
 namespace rb::test {
 
+/// A built-in scene ("cornell", "cornell-glossy") with every material
+/// emitting Le = 0.1, its light's own emission replaced: every direction then
+/// finds light, where the Cornell light (≈0.05 sr from the floor) is found
+/// by few, so the bundles' estimates of the same geometry, tessellation and
+/// materials have a small part of the noise (cornell_test.cpp).
+inline std::unique_ptr<Scene> glowingBox(const std::string& builtin, const LoadOptions& options) {
+    SceneDesc d = *builtinSceneDesc(builtin);
+    for (MaterialDesc& m : d.materials) m.emission = Rgb(0.1f);
+    d.name = "glowing " + builtin;
+    return buildScene(d, options);
+}
+
+/// The built-in furnace (L = Le/(1-ρ)) seen from its centre by a 150° camera
+/// of size² pixels. For one direction d every patch's incoming light is
+/// weighted by its own 2|cos θ|; a wide view averages the eye estimate over
+/// patches of many orientations, where a narrow one sees a few of about the
+/// same, so the image's noise is lower (about half the variance of the
+/// built-in 60° view at ρ = 0.5).
+inline std::unique_ptr<Scene> wideFurnace(double rho, double le, int size = 12) {
+    LoadOptions lo;
+    lo.width = lo.height = size;
+    auto scene = loadScene("furnace:albedo=" + std::to_string(rho) + ",emission=" + std::to_string(le), lo);
+    scene->setCamera(centreView(*scene, 150.0f, size));
+    return scene;
+}
+
 /// Batch means of the image estimate over iterations. Iterations of one chain
 /// are correlated (L_n depends on L_{n-1}, with lag-k correlation ≈ ρ^k), so the
 /// per-iteration spread would underestimate the error of the mean. Batches of
@@ -16,6 +46,9 @@ namespace rb::test {
 /// an honest standard error [standard MCMC batch means].
 struct BatchMeans {
     std::vector<Film> batches;   ///< the mean image of each batch
+    /// Each batch's mean of leavingRadiance(): what the transfer itself made,
+    /// before any eye estimate.
+    std::vector<double> leaving;
     double mean(size_t pixel, int channel) const {
         double s = 0;
         for (const Film& f : batches) s += double(f[pixel][channel]);
@@ -44,6 +77,25 @@ struct BatchMeans {
     }
 };
 
+/// The radiance the patches send on, area-weighted over all of them (channel
+/// average): L_i on the front side of each patch, along ±d' two-way (the back
+/// side sends nothing in a closed scene) and along +d' one-way, which half of
+/// a centrally symmetric tessellation faces (hence the 2). Over a whole closed
+/// sphere the direction's randomness cancels (the patches' |cos θ| average to
+/// 1/2 for every d), so in the furnace this mean has far less noise than an
+/// image, which sees a few patches of similar orientation.
+inline double leavingRadiance(const BundleIteration& it) {
+    const PatchRadiance& L = it.radiance();
+    const PatchGeometry& g = it.geometry();
+    double sum = 0, area = 0;
+    for (size_t i = 0; i < g.size(); ++i) {
+        const double a = 1.0 / double(g.invArea[i]);
+        sum += a * double((L.plus[i] + L.minus[i]).average());
+        area += a;
+    }
+    return (it.options().twoWay ? 1.0 : 2.0) * sum / area;
+}
+
 /// Runs `burnIn` iterations unaveraged, then `batches` batches of `length`.
 inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int length) {
     for (int i = 0; i < burnIn; ++i) it.step(false);
@@ -55,7 +107,12 @@ inline BatchMeans runBatches(BundleIteration& it, int burnIn, int batches, int l
     std::vector<ImageSum> previous;
     for (const ImageSum* part : it.imageSums()) previous.push_back(*part);
     for (int b = 0; b < batches; ++b) {
-        for (int i = 0; i < length; ++i) it.step(true);
+        double leaving = 0;
+        for (int i = 0; i < length; ++i) {
+            it.step(true);
+            leaving += leavingRadiance(it) / length;
+        }
+        out.leaving.push_back(leaving);
         const auto parts = it.imageSums();
         std::vector<ImageSum> batch(parts.size());
         std::vector<WeightedSum> weighted;

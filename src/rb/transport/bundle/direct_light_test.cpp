@@ -7,6 +7,7 @@
 
 #include "rb/core/math.h"
 #include "rb/scene/loader.h"
+#include "rb/testing/statistics.h"
 #include "rb/transport/bundle/bundle_test_util.h"
 #include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/eye_estimate.h"
@@ -20,7 +21,9 @@
 namespace rb {
 namespace {
 
-constexpr int kBatches = 6;        ///< independent batches (eye) / seeds (path tracer)
+/// Independent batches (eye) / seeds (path tracer); 12: with 6 the short
+/// block's direct light was resolved to ±5.3%.
+constexpr int kBatches = 12;
 constexpr int kRounds = 24;        ///< eye rounds per batch, 16 samples per pixel each
 constexpr int kPathSpp = 384;      ///< per seed, = kRounds × 16 points per pixel
 constexpr int kRes = 32;
@@ -66,6 +69,7 @@ void checkEyeDirect(const std::string& sceneName) {
 
     std::vector<int> obj = test::pixelObjects(*scene);
     int walls = 0;
+    std::vector<test::Comparison> lit;
     for (size_t o = 0; o < scene->objects().size(); ++o) {
         int count = 0;
         for (int x : obj) count += x == int(o);
@@ -81,12 +85,12 @@ void checkEyeDirect(const std::string& sceneName) {
                     scene->objects()[o].name.c_str(), count, we.mean, we.standardError, wp.mean, wp.standardError,
                     100 * (we.mean / wp.mean - 1));
         EXPECT_GT(se, 0.0);
-        // k = 4.5 with se from 6 batches per method (10 d.o.f. Welch): p ≈ 1e-3 per wall.
+        // k = 4.5 with se from 12 batches per method (22 d.o.f. Welch): p ≈ 2e-4 per wall.
         EXPECT_LE(std::fabs(we.mean - wp.mean), 4.5 * se) << sceneName << " " << scene->objects()[o].name;
-        // Power: dropping the direct light or doubling it must fail by far.
-        EXPECT_LT(4.5 * se, 0.25 * wp.mean) << sceneName << " " << scene->objects()[o].name;
+        lit.push_back({sceneName + " " + scene->objects()[o].name, wp.mean, se});
     }
     EXPECT_GE(walls, 6);
+    test::expectResolves(test::weakest(lit), 4.5);
 }
 
 TEST(EyeDirect, ShadowRaysMatchOneBouncePathTracerOnDiffuseBox) { checkEyeDirect("cornell"); }

@@ -5,6 +5,7 @@
 #include "rb/sampling/rng.h"
 #include "rb/image/image_io.h"
 #include "rb/scene/loader.h"
+#include "rb/testing/statistics.h"
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/visibility_engine.h"
 
@@ -123,6 +124,7 @@ TEST(Engines, PainterMisordersTiltedPatchesThatOverlapInDepth) {
     double se = std::sqrt(std::max(0.0, sum2 / rasters - mean * mean) / (rasters - 1));
     // k = 4.5 standard errors of the mean over independent rasters.
     EXPECT_NEAR(mean, 1.0, 4.5 * se + 1e-6);
+    test::expectResolves({"exact engine's I_B(-d)", 1.0, se}, 4.5);
 }
 
 

@@ -24,11 +24,7 @@ namespace {
 
 using Scheme = BundleOptions::Scheme;
 
-std::unique_ptr<Scene> furnace(double rho, double le) {
-    LoadOptions lo;
-    lo.width = lo.height = 12;
-    return loadScene("furnace:albedo=" + std::to_string(rho) + ",emission=" + std::to_string(le), lo);
-}
+std::unique_ptr<Scene> furnace(double rho, double le) { return test::wideFurnace(rho, le); }
 
 BundleOptions withScheme(Scheme scheme, int walkLength = 8) {
     BundleOptions o;
@@ -88,28 +84,28 @@ double expected(Scheme s, double rho, double le, int K, int M, int D) {
     return 0;
 }
 
-TEST(Schemes, ExpectationsOfTheSchemeDefinitionsAreConsistent) {
-    // The closed forms against each other: D = 1 is normal iteration, and every
-    // scheme tends to Le/(1-ρ) with a long burn-in.
-    for (int K : {0, 5, 24})
-        EXPECT_NEAR(expectedDStep(0.9, 1, K, 64, 1), expectedNormal(0.9, 1, K, 64), 1e-12);
-    for (Scheme s : {Scheme::Normal, Scheme::Semi, Scheme::DStep})
-        EXPECT_NEAR(expected(s, 0.9, 1, 400, 64, 8), 10.0, 1e-9) << schemeName(s);
-}
-
 // The energy defect [SK98 §2]: with K = 0 each scheme misses a share of the
-// higher bounces that its definition predicts (33% for normal iteration at
-// ρ = 0.8 and M = 8, 30% for D-step with D = 2, 45% for semi-iteration, whose
-// running average keeps the first, darkest states forever: its defect decays
-// like n^(ρ-1), not 1/n); a burn-in of K iterations multiplies it by about ρ^K.
+// higher bounces that its definition predicts (at ρ = 0.7 and M = 8: 19% of
+// L for normal iteration, 17% for D-step with D = 2, 29% for semi-iteration,
+// whose running average keeps the first, darkest states forever: its defect
+// decays like n^(ρ-1), not 1/n); a burn-in of K iterations multiplies it by
+// about ρ^K. The prediction is each definition's expected image (expected()
+// above), which the chains must match: the quantity whose resolution the
+// test states. (The closed forms are checked against each other first: they
+// are the test's own.)
 //
-// Why ρ = 0.8 and not higher: in the furnace one two-way iteration multiplies a
-// patch's radiance by ρX, X = 2|cos θ| (mean 1, E[X²] = 4/3), so the stationary
-// variance of L_n is infinite for ρ²·4/3 ≥ 1, i.e. ρ ≥ 0.866. At 0.9 the chain
-// means are heavy-tailed and 10 chains cannot resolve the defect.
+// Why ρ = 0.7: in the furnace one two-way iteration multiplies a patch's
+// radiance by ρX, X = 2|cos θ| (mean 1, E[X²] = 4/3), so the stationary
+// variance of L_n is infinite for ρ²·4/3 ≥ 1, i.e. ρ ≥ 0.866; at 0.8
+// (ρ²·4/3 = 0.85) 48 chains resolved the image to only ±6–12%.
 TEST(Schemes, EnergyDefectIsAsPredictedAndShrinksWithBurnIn) {
-    const double rho = 0.8, le = 1.0, L = le / (1 - rho);
+    const double rho = 0.7, le = 1.0, L = le / (1 - rho);
     const int M = 8, D = 2, chains = 48, K = 16;
+    // D = 1 is normal iteration, and every scheme tends to Le/(1-ρ) with a long burn-in.
+    for (int k : {0, 5, 24})
+        ASSERT_NEAR(expectedDStep(rho, le, k, 64, 1), expectedNormal(rho, le, k, 64), 1e-12);
+    for (Scheme s : {Scheme::Normal, Scheme::Semi, Scheme::DStep})
+        ASSERT_NEAR(expected(s, rho, le, 400, 64, 8), L, 1e-9) << schemeName(s);
     auto scene = furnace(rho, le);
     for (Scheme s : {Scheme::Normal, Scheme::Semi, Scheme::DStep}) {
         const BundleOptions o = withScheme(s, D);
@@ -124,9 +120,10 @@ TEST(Schemes, EnergyDefectIsAsPredictedAndShrinksWithBurnIn) {
         const double shrink = warm.mean - cold.mean;
         EXPECT_GT(shrink, 5 * std::hypot(cold.stdError, warm.stdError)) << schemeName(s);
         EXPECT_LT(L - eK, 0.2 * (L - e0)) << schemeName(s);
-        std::printf("%-6s defect K=0: %.4f ± %.4f (predicted %.4f)  K=%d: %.4f ± %.4f (predicted %.4f)\n",
-                    schemeName(s).c_str(), L - cold.mean, cold.stdError, L - e0, K, L - warm.mean, warm.stdError,
-                    L - eK);
+        std::printf("%-6s defect K=0: %.4f ± %.4f (predicted %.4f, %.0f%% of L)  K=%d: %.4f ± %.4f (predicted %.4f)\n",
+                    schemeName(s).c_str(), L - cold.mean, cold.stdError, L - e0, 100 * (L - e0) / L, K,
+                    L - warm.mean, warm.stdError, L - eK);
+        test::expectResolves({schemeName(s) + " expected image at K = 0", e0, cold.stdError}, 5);
     }
     // SK98 §2's bound for normal iteration: (1/M) λ²/(1-λ)² ‖Le‖.
     EXPECT_LE(L - expectedNormal(rho, le, 0, M), rho * rho / ((1 - rho) * (1 - rho)) * le / M);
@@ -135,13 +132,22 @@ TEST(Schemes, EnergyDefectIsAsPredictedAndShrinksWithBurnIn) {
 // Le/(1-ρ) for every scheme, both transfers, and with the source split between
 // the bundles and shadow rays (every patch an emitter served by shadow rays, so
 // D-step must add D only at walk starts and semi-iteration both sides of it).
+//
+// One-way at ρ = 0.3 (Le = 0.7, L = 1 as well): its second moment per
+// iteration is 8ρ²/3 (furnace_test.cpp), 0.67 at ρ = 0.5, where D-step's
+// one-way chains resolved L to only ±19%; at 0.3 (0.24) about as wide as
+// two-way's at 0.5 (0.33).
 TEST(Schemes, EverySchemeMatchesTheFurnace) {
-    const double rho = 0.5, le = 0.5, L = le / (1 - rho);
-    const int K = 40, M = 80, chains = 12;  // 12: the gather correction widens the chains (D-step one-way)
-    auto scene = furnace(rho, le);
+    const double L = 1;
+    const int K = 40, chains = 12;  // 12: the gather correction widens the chains (D-step one-way)
     for (Scheme s : {Scheme::Semi, Scheme::DStep})
         for (bool twoWay : {true, false})
             for (bool shadow : {false, true}) {
+                const double rho = twoWay ? 0.5 : 0.3, le = 1 - rho;
+                // 80 estimates where 5σ was ±4.6% (D-step one-way without
+                // shadow rays), 40 for the rest, which 80 resolved to ±0.6–3.9%.
+                const int M = s == Scheme::DStep && !twoWay && !shadow ? 80 : 40;
+                auto scene = furnace(rho, le);
                 BundleOptions o = withScheme(s, 5);
                 o.twoWay = twoWay;
                 o.direct = shadow ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
@@ -150,10 +156,10 @@ TEST(Schemes, EverySchemeMatchesTheFurnace) {
                 const double e = expected(s, rho, le, K, M, 5);
                 ASSERT_NEAR(e, L, 1e-9);  // the defect is far below the noise here
                 std::string name = schemeName(s) + (twoWay ? " two-way" : " one-way") + (shadow ? " shadow" : "");
-                // k = 5 (t with 11 d.o.f.: two-sided p ≈ 4e-4); the power check: a
-                // wrong weight (w/2) gives Le/(1-ρ/2) = 0.667, far outside.
+                // k = 5 (t with 11 d.o.f.: two-sided p ≈ 4e-4); a wrong weight
+                // (w/2) gives Le/(1-ρ/2): -33% two-way, -18% one-way.
                 EXPECT_NEAR(m.mean, L, 5 * m.stdError) << name;
-                EXPECT_LT(5 * m.stdError, L - le / (1 - rho / 2)) << name;
+                test::expectResolves({name, L, m.stdError}, 5);
             }
 }
 
@@ -162,8 +168,9 @@ TEST(Schemes, EverySchemeMatchesTheFurnace) {
 // alone. With the cache weighed by w alone under D-step (walks of 5), the
 // answer would be Le(1 + ρ + ρ²/(5(1-ρ))) = 0.80 instead of 1.
 TEST(Schemes, TheFinalGatherMatchesTheFurnaceUnderEveryScheme) {
+    // 8 chains of 40 estimates (with 12 of 80 the final gather resolved ±0.5–1%).
     const double rho = 0.5, le = 0.5, L = le / (1 - rho);
-    const int K = 40, M = 80, chains = 12;
+    const int K = 40, M = 40, chains = 8;
     auto scene = furnace(rho, le);
     for (Scheme s : {Scheme::Semi, Scheme::DStep})
         for (bool shadow : {false, true}) {
@@ -176,7 +183,7 @@ TEST(Schemes, TheFinalGatherMatchesTheFurnaceUnderEveryScheme) {
             test::MeanAndError m = chainsMean(*scene, o, chains, K, M);
             std::string name = schemeName(s) + (shadow ? " shadow" : "") + " final gather";
             EXPECT_NEAR(m.mean, L, 5 * m.stdError) << name;
-            EXPECT_LT(5 * m.stdError, L - le * (1 + rho + rho * rho / (5 * (1 - rho)))) << name;
+            test::expectResolves({name, L, m.stdError}, 5);
         }
 }
 

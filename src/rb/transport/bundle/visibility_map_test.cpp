@@ -4,6 +4,7 @@
 #include "rb/core/math.h"
 #include "rb/sampling/rng.h"
 #include "rb/sampling/warp.h"
+#include "rb/testing/statistics.h"
 #include "rb/transport/bundle/visibility_map.h"
 
 #include <gtest/gtest.h>
@@ -104,23 +105,28 @@ AreaEstimate estimateArea(const Vec3 (&p)[3], Vec3 d, int rasters, uint64_t seed
 
 TEST(VisibilityMap, PixelCountIsUnbiasedForPatchesFarBelowThePixelSize) {
     // A tilted triangle near the map centre, seen along d with |cos θ| = 0.6.
-    // Pixel area δ² ≈ (2/32)² ≈ 3.9e-3; the triangle areas span 0.001 … 3 pixels.
+    // Pixel area δ² ≈ (2/32)² ≈ 3.9e-3; the triangle areas span 0.006 … 3 pixels
+    // (at 0.0006 pixels the 9000 hits below would take 15M rasters).
     const Vec3 d = normalize(Vec3(0.8f, 0, 0.6f));
     Frame f(Vec3(0, 0, 1));
-    for (float scale : {0.003f, 0.01f, 0.05f, 0.12f, 0.3f}) {
+    std::vector<test::Comparison> sizes;
+    for (float scale : {0.01f, 0.02f, 0.05f, 0.12f, 0.3f}) {
         Vec3 p[3] = {Vec3(0.1f, 0.05f, 0), Vec3(0.1f + scale, 0.05f, 0), Vec3(0.1f + 0.3f * scale, 0.05f + 0.8f * scale, 0)};
         double area = 0.5 * double(length(cross(p[1] - p[0], p[2] - p[0])));
         double projected = area * 0.6;
         const double pixel = double(sqr(float(2.0 * 1.0001 / 32)));
         // Bernoulli-like counts: the number of rasters must make the expected
-        // number of hits large (≥ ~400) even for the smallest patch.
-        int rasters = int(std::clamp(400.0 / (projected / pixel), 2000.0, 2000000.0));
+        // number of hits large even for the smallest patch; 9000 hits (relative
+        // standard error about 1%) resolve ±5% at 4.5σ.
+        int rasters = int(std::clamp(9000.0 / (projected / pixel), 2000.0, 2000000.0));
         AreaEstimate e = estimateArea(p, d, rasters, uint64_t(scale * 1e4f));
         // k = 4.5 standard errors: a false failure has probability < 1e-5 per size.
         EXPECT_NEAR(e.mean, projected, 4.5 * e.standardError)
             << "size " << projected / pixel << " pixels, " << rasters << " rasters";
         EXPECT_GT(e.standardError, 0.0);
+        sizes.push_back({"area of a " + std::to_string(projected / pixel) + "-pixel patch", projected, e.standardError});
     }
+    test::expectResolves(test::weakest(sizes), 4.5);
 }
 
 }  // namespace
