@@ -30,9 +30,21 @@ rb_module(NAME bundle
   TEST_DEPS rb_path_tracer)
 
 # Cross-method comparison with the path tracer: minutes, so its own binary and label.
+# The suites whose tests share a path-traced reference run as one process each,
+# which makes the reference once; the rest one process per test.
 if(RB_BUILD_TESTS)
   add_executable(rb_bundle_slow_tests cornell_test.cpp scheme_cornell_test.cpp indirect_test.cpp environment_test.cpp)
   target_link_libraries(rb_bundle_slow_tests PRIVATE rb_bundle rb_path_tracer rb_warnings GTest::gtest_main)
-  gtest_discover_tests(rb_bundle_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # Longest first: ctest -j starts the tests of higher COST first.
+  set(shared_reference_suites IndirectSlow CornellSlow GlowingBoxSlow)
+  list(JOIN shared_reference_suites ".*:" shared_filter)
+  gtest_discover_tests(rb_bundle_slow_tests TEST_FILTER "-${shared_filter}.*" PROPERTIES LABELS slow
+    DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set(cost 3000)
+  foreach(suite ${shared_reference_suites})
+    add_test(NAME ${suite} COMMAND rb_bundle_slow_tests --gtest_filter=${suite}.*
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${suite} PROPERTIES LABELS slow COST ${cost})
+    math(EXPR cost "${cost} - 1000")
+  endforeach()
 endif()

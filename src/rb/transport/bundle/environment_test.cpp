@@ -58,24 +58,26 @@ TEST(BundleEnvironmentSlow, PlaneUnderTheSkyReflectsRhoTimesLe) {
     const double expected = 0.5;  // ρ Le: the plane sees nothing but the sky
     // The sky is no emitter with an area: the shadow-ray default carries it by the bundles.
     const test::MeanAndError m = bundleMean(*scene, 450, BundleOptions::Direct::Shadow);
-    std::printf("  %.5f ± %.5f (expected %.5f): resolves ±%.2f%% at 5σ\n", m.mean, m.stdError, expected,
-                100 * kSigmas * m.stdError / expected);
-    EXPECT_LT(kSigmas * m.stdError, 0.05 * expected);
+    std::printf("  %.5f ± %.5f (expected %.5f)\n", m.mean, m.stdError, expected);
     EXPECT_NEAR(m.mean, expected, kSigmas * m.stdError + 1e-6);
+    test::expectResolves({"the plane's image mean", expected, m.stdError}, kSigmas);
 }
 
-// The bounced light adds noise: 3× the iterations of the plane for the same resolution.
+// The bounced light adds noise: 3× the iterations of the plane for the same
+// resolution. (Not fewer: the final gather, on by default from the 1000th
+// estimate, takes most of the noise of the last 400; at 700 iterations the
+// test resolved only ±9%.)
 TEST(BundleEnvironmentSlow, OpenBoxUnderTheSkyAgreesWithPathTracer) {
     auto scene = sceneFrom(test::kOpenBoxUnderTheSky, 600);
     const test::MeanAndError p = pathMean(*scene, 256);
     const test::MeanAndError b = bundleMean(*scene, 1400, BundleOptions::Direct::Shadow);
     const double se = std::hypot(b.stdError, p.stdError);
-    std::printf("  bundle %.5f ± %.5f, path %.5f ± %.5f (%+.2f%%): resolves ±%.2f%% at 5σ\n", b.mean, b.stdError,
-                p.mean, p.stdError, 100 * (b.mean / p.mean - 1), 100 * kSigmas * se / p.mean);
+    std::printf("  bundle %.5f ± %.5f, path %.5f ± %.5f (%+.2f%%)\n", b.mean, b.stdError, p.mean, p.stdError,
+                100 * (b.mean / p.mean - 1));
     // Power: the sky's light bounced between the walls is about a third of the
     // image; the test resolves far less than that.
-    EXPECT_LT(kSigmas * se, 0.05 * p.mean);
     EXPECT_NEAR(b.mean, p.mean, kSigmas * se);
+    test::expectResolves({"the open box's image mean against the path tracer", p.mean, se}, kSigmas);
 }
 
 }  // namespace

@@ -8,16 +8,20 @@
 // a finite-element or gather bias in the indirect light fails it where it is.
 // Measured: the image-wide criterion fails --gather patch (relative L1 0.064
 // against a bound of 1.1 × 0.056) and passes the default line gather (0.048
-// against 1.1 × 0.065); a block criterion of 5 σ resolves a bias of 4–16%
-// (median 9%) in the blocks at least as bright as the image mean.
-// Heavy: in the slow binary.
+// against 1.1 × 0.065). Blocks of two sizes: 8×8 pixels, where a bias near
+// the block's foot is least diluted, and 16×16, whose means the chains
+// resolve to ±5% (8×8 blocks: ±4–16% from 16 chains of the line gather).
+// Heavy: in the slow binary, both tests in one process, which path-traces the
+// reference once.
 
 #include "rb/image/image_io.h"
 #include "rb/scene/loader.h"
+#include "rb/testing/statistics.h"
 #include "rb/transport/bundle/bundle_test_util.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 
 #include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,84 +30,108 @@
 namespace rb {
 namespace {
 
-constexpr int kSize = 64;               ///< image kSize², blocks of kBlock² pixels
-constexpr int kBlock = 8;
-/// Independent seeds per method. 8 chains of 2000 estimates gave one block
-/// at 4.5 σ that another 8 seeds did not repeat: the chain means' tails are
-/// heavier than a normal's far from the reflector, and 16 chains estimate
-/// their spread better.
-constexpr int kChains = 16;
+constexpr int kSize = 64;  ///< image kSize²
 constexpr int kBurnIn = 20;
 constexpr int kBundleEstimates = 4000;  ///< per chain
-constexpr int kPathSpp = 1024;          ///< per chain
-/// A block fails beyond this many standard errors of the difference. With the
-/// standard errors from 16 chains each (≈ 30 degrees of freedom), a bias-free
-/// block exceeds 5 with probability ≈ 2·10⁻⁵, about 0.2% over the 64 blocks.
+constexpr int kPathChains = 16;
+constexpr int kPathSpp = 1024;  ///< per chain
+/// A block fails beyond this many standard errors of the difference. With
+/// the standard errors from ≥ 16 chains each (≈ 30 degrees of freedom), a
+/// bias-free block exceeds 5 with probability ≈ 2·10⁻⁵, about 0.2% over the
+/// 64 + 16 blocks.
 constexpr double kSigmas = 5.0;
 
-void checkEveryBlock(const BundleOptions& options) {
-    LoadOptions lo;
-    lo.width = lo.height = kSize;
-    prepareBundleScene(lo);
-    // Coarse on purpose: patches about 2.5 pixels across (1156), so that the
-    // shadows are sharp against the patches and only the per-point gather
-    // resolves them. At the default 10k the patches are smaller than the
-    // pixels, and --gather patch passes too.
-    lo.targetPatches = 600;
-    auto scene = loadScene("scenes/indirect.json", lo);
+struct Reference {
+    std::unique_ptr<Scene> scene;
+    std::vector<Film> path;
+};
 
-    std::vector<Film> bundle, path;
-    for (int c = 0; c < kChains; ++c)
-        bundle.push_back(test::runChain(*scene, options, uint64_t(300 + c), kBurnIn, kBundleEstimates));
-    for (int c = 0; c < kChains; ++c) {
-        RenderSettings settings;
-        settings.seed = uint64_t(400 + c);
-        auto p = makePathTracer(*scene, settings);
-        for (int i = 0; i < kPathSpp; ++i) p->iterate(i);
-        path.push_back(p->image());
-    }
-    const Film b = test::average(bundle, 0, kChains), p = test::average(path, 0, kChains);
+const Reference& reference() {
+    static const Reference r = [] {
+        LoadOptions lo;
+        lo.width = lo.height = kSize;
+        prepareBundleScene(lo);
+        // Coarse on purpose: patches about 2.5 pixels across (1156), so that the
+        // shadows are sharp against the patches and only the per-point gather
+        // resolves them. At the default 10k the patches are smaller than the
+        // pixels, and --gather patch passes too.
+        lo.targetPatches = 600;
+        Reference out{loadScene("scenes/indirect.json", lo), std::vector<Film>(size_t(kPathChains))};
+        tbb::parallel_for(0, kPathChains, [&](int c) {
+            RenderSettings settings;
+            settings.seed = uint64_t(400 + c);
+            auto p = makePathTracer(*out.scene, settings);
+            for (int i = 0; i < kPathSpp; ++i) p->iterate(i);
+            out.path[size_t(c)] = p->image();
+        });
+        return out;
+    }();
+    return r;
+}
 
-    // Image-wide: the relative L1 within what the noise alone gives (the
-    // half-average bound of CornellSlow, cornell_test.cpp).
-    const size_t half = kChains / 2;
-    const double noiseB =
-        compareImages(test::average(bundle, 0, half), test::average(bundle, half, kChains)).relativeL1;
-    const double noiseP = compareImages(test::average(path, 0, half), test::average(path, half, kChains)).relativeL1;
-    const double l1 = compareImages(b, p).relativeL1, l1Bound = 0.5 * noiseB + 0.5 * noiseP;
-    std::printf("  %zu patches; relative L1 %.4f (noise-only expectation <= %.4f: bundle %.4f, path %.4f)\n",
-                scene->patches().size(), l1, l1Bound, 0.5 * noiseB, 0.5 * noiseP);
-    EXPECT_LE(l1, 1.1 * l1Bound) << "bias beyond the noise";
-
-    // Block by block, where a gather or finite-element bias would show.
-    const std::vector<int> blocks = test::pixelBlocks(kSize, kSize, kBlock);
-    const int blockCount = (kSize / kBlock) * (kSize / kBlock);
-    const double imageMean = double(p.mean().average());
-    ASSERT_GT(imageMean, 0.0) << "the scene is dark: the reflector lights nothing";
+/// Every block of `block`² pixels within kSigmas; returns the blocks at least
+/// as bright as the image mean (the lit ones, which the power is stated for).
+std::vector<test::Comparison> checkBlocks(const std::vector<Film>& bundle, const std::vector<Film>& path, int block) {
+    const std::vector<int> blocks = test::pixelBlocks(kSize, kSize, block);
+    const int across = kSize / block;
+    const double imageMean = double(test::average(path, 0, path.size()).mean().average());
+    std::vector<test::Comparison> lit;
     double worst = 0;
-    std::vector<double> resolution;
-    for (int k = 0; k < blockCount; ++k) {
+    for (int k = 0; k < across * across; ++k) {
         test::WallStats wb = test::wallStats(bundle, blocks, k), wp = test::wallStats(path, blocks, k);
         const double se = std::hypot(wb.standardError, wp.standardError);
         // A block that no light reaches must stay exactly dark.
         const double sigmas = se > 0 ? (wb.mean - wp.mean) / se : (wb.mean == wp.mean ? 0.0 : HUGE_VAL);
-        if (std::fabs(sigmas) > 3 || k % 9 == 0)  // the diagonal, and the worst
-            std::printf("  block (%d, %d): bundle %.5f ± %.5f  path %.5f ± %.5f  (%+.2f%%, %+.1f σ)\n", k % 8, k / 8,
-                        wb.mean, wb.standardError, wp.mean, wp.standardError,
+        if (std::fabs(sigmas) > 3 || k % (across + 1) == 0)  // the diagonal, and the worst
+            std::printf("  %d² block (%d, %d): bundle %.5f ± %.5f  path %.5f ± %.5f  (%+.2f%%, %+.1f σ)\n", block,
+                        k % across, k / across, wb.mean, wb.standardError, wp.mean, wp.standardError,
                         wp.mean > 0 ? 100 * (wb.mean / wp.mean - 1) : 0.0, sigmas);
-        EXPECT_LE(std::fabs(sigmas), kSigmas) << "block " << k % 8 << ", " << k / 8 << " (from the top left)";
+        EXPECT_LE(std::fabs(sigmas), kSigmas)
+            << block << "² block " << k % across << ", " << k / across << " (from the top left)";
         worst = std::max(worst, std::fabs(sigmas));
-        // What the test resolves in the lit blocks: the relative bias that
-        // would fail them.
-        if (wp.mean >= imageMean) resolution.push_back(kSigmas * se / wp.mean);
+        if (wp.mean >= imageMean)
+            lit.push_back({std::to_string(block) + "² block (" + std::to_string(k % across) + ", " +
+                               std::to_string(k / across) + ")",
+                           wp.mean, se});
     }
-    std::sort(resolution.begin(), resolution.end());
-    const double median = resolution[resolution.size() / 2];
-    std::printf("  worst block %.1f σ; in the %zu blocks at least as bright as the image mean, a bias of %.0f%% "
-                "(median; %.0f%% to %.0f%%) fails the block\n",
-                worst, resolution.size(), 100 * median, 100 * resolution.front(), 100 * resolution.back());
-    // The test has teeth only if its noise is small against the light it checks.
-    EXPECT_LE(median, 0.2);
+    std::printf("  %d² blocks: worst %.1f σ\n", block, worst);
+    return lit;
+}
+
+/// `chains` independent bundle chains against the path tracer: the image-wide
+/// L1 within the noise, every block, and the power on the lit 16² blocks.
+void checkEveryBlock(const BundleOptions& options, int chains) {
+    const Reference& ref = reference();
+    const Scene& scene = *ref.scene;
+    // The chains side by side: one chain's iterations keep two cores only
+    // part busy at this size. Each is seeded alone, so the images do not
+    // depend on the order.
+    std::vector<Film> bundle(static_cast<size_t>(chains));
+    tbb::parallel_for(0, chains, [&](int c) {
+        bundle[size_t(c)] = test::runChain(scene, options, uint64_t(300 + c), kBurnIn, kBundleEstimates);
+    });
+    const std::vector<Film>& path = ref.path;
+    ASSERT_GT(double(test::average(path, 0, path.size()).mean().average()), 0.0)
+        << "the scene is dark: the reflector lights nothing";
+
+    // Image-wide: the relative L1 within what the noise alone gives (the
+    // half-average bound of CornellSlow, cornell_test.cpp).
+    const Film b = test::average(bundle, 0, bundle.size()), p = test::average(path, 0, path.size());
+    const double noiseB = compareImages(test::average(bundle, 0, bundle.size() / 2),
+                                        test::average(bundle, bundle.size() / 2, bundle.size()))
+                              .relativeL1;
+    const double noiseP =
+        compareImages(test::average(path, 0, path.size() / 2), test::average(path, path.size() / 2, path.size()))
+            .relativeL1;
+    const double l1 = compareImages(b, p).relativeL1, l1Bound = 0.5 * noiseB + 0.5 * noiseP;
+    std::printf("  %zu patches, %d bundle chains; relative L1 %.4f (noise-only expectation <= %.4f: bundle %.4f, "
+                "path %.4f)\n",
+                scene.patches().size(), chains, l1, l1Bound, 0.5 * noiseB, 0.5 * noiseP);
+    EXPECT_LE(l1, 1.1 * l1Bound) << "bias beyond the noise";
+
+    // Block by block, where a gather or finite-element bias would show.
+    checkBlocks(bundle, path, 8);
+    test::expectResolves(test::weakest(checkBlocks(bundle, path, 16)), kSigmas);
 }
 
 TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect) {
@@ -113,7 +141,9 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
     BundleOptions options;
     options.gatherShrink = 0;
     options.finalGather = BundleOptions::FinalGatherMode::Off;
-    checkEveryBlock(options);
+    // 48 chains: with 16 the per-point gather's noise let the lit 16² blocks
+    // resolve only ±4–8%.
+    checkEveryBlock(options, 48);
 }
 
 // The final gather alone (weight 1 from the first estimate): its rays from the
@@ -127,7 +157,7 @@ TEST(IndirectSlow, TheFinalGatherMatchesThePathTracerInEveryBlock) {
     options.finalGather = BundleOptions::FinalGatherMode::On;
     options.finalGatherFrom = 0;
     options.finalGatherShrink = 0;
-    checkEveryBlock(options);
+    checkEveryBlock(options, 16);
 }
 
 }  // namespace

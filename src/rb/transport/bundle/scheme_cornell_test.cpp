@@ -1,9 +1,11 @@
 // Semi- and D-step iteration on a diffuse scene [SK98 §2.1]: the
 // Cornell box, whose materials are all Lambertian, must come out as with normal
-// iteration, wall by wall, with the shadow-ray direct light on. The furnace
-// checks of the schemes are in scheme_test.cpp.
+// iteration, wall by wall, with the shadow-ray direct light on. The box glows
+// (every surface emits, bundle_test_util.h): under its small light the
+// worst wall's paired difference was resolved to only ±5% (semi) and ±8.8%
+// (D-step) by the same chains. The furnace checks of the schemes are in
+// scheme_test.cpp.
 
-#include "rb/scene/loader.h"
 #include "rb/testing/statistics.h"
 #include "rb/transport/bundle/bundle_test_util.h"
 
@@ -20,18 +22,14 @@ TEST(Schemes, SemiAndDStepAgreeWithNormalIterationOnTheCornellBox) {
     LoadOptions lo;
     lo.width = lo.height = 32;
     lo.targetPatches = 1500;
-    auto scene = loadScene("cornell", lo);
+    auto scene = test::glowingBox("cornell", lo);
+    // The pixels that see a whole object, each wall's and all of them pooled.
     const std::vector<int> obj = test::pixelObjects(*scene);
     int objects = 0;
     for (int o : obj) objects = std::max(objects, o + 1);
-    // The pixels that see a whole non-emitting object: the light's own pixels
-    // are exact in every scheme and would hide the walls' noise in a pooled mean.
-    std::vector<uint8_t> emitter(size_t(objects), 0);
-    for (const Patch& p : scene->patches())
-        if (scene->materials()[p.material].isEmitter() && int(p.object) < objects) emitter[p.object] = 1;
     std::vector<int> walls(obj.size(), -1);
     for (size_t p = 0; p < obj.size(); ++p)
-        if (obj[p] >= 0 && !emitter[size_t(obj[p])]) walls[p] = 0;
+        if (obj[p] >= 0) walls[p] = 0;
 
     const int chains = 16, K = 64, M = 256, D = 4;
     auto options = [&](Scheme s) {
@@ -62,14 +60,17 @@ TEST(Schemes, SemiAndDStepAgreeWithNormalIterationOnTheCornellBox) {
     const std::vector<Film> normal = run(Scheme::Normal);
     for (Scheme s : {Scheme::Semi, Scheme::DStep}) {
         const std::vector<Film> other = run(s);
+        std::vector<test::Comparison> objectComparisons;
         for (int object = 0; object < objects; ++object) {
             auto [d, base] = compare(normal, other, obj, object);
-            if (emitter[size_t(object)] || !(base > 0)) continue;  // the light, or not seen whole by any pixel
+            if (!(base > 0)) continue;  // not seen whole by any pixel
+            objectComparisons.push_back({schemeName(s) + " " + scene->objects()[size_t(object)].name, base, d.stdError});
             // k = 5 standard errors (t with 15 d.o.f.: two-sided p ≈ 2e-4 per object).
             EXPECT_NEAR(d.mean, 0.0, 5 * d.stdError) << schemeName(s) << " object " << object;
             std::printf("%-6s object %d: normal %.4f  %s %+.2f%% ± %.2f%%\n", schemeName(s).c_str(), object, base,
                         schemeName(s).c_str(), 100 * d.mean / base, 100 * d.stdError / base);
         }
+        test::expectResolves(test::weakest(objectComparisons), 5);
         // All walls pooled, and the power of that comparison: it resolves 4%.
         // (Semi-iteration's chains are the wider: a fluctuation of the first
         // estimates after burn-in, when α = 1/n is large, stays in the carried
