@@ -87,9 +87,17 @@ def test_render_object_iterates_progressive_images_with_its_state():
 
 
 def test_furnace_is_le_over_one_minus_rho():
-    # L = Le / (1 - rho) = 0.5 / 0.5 = 1 everywhere, within the path tracer's noise.
+    # L = Le / (1 - rho) = 0.5 / 0.5 = 1 everywhere, within the path tracer's
+    # noise: 5 standard errors of the image mean, from the spread of the
+    # pixels (independent paths; a pixel's channels share theirs), and the
+    # power of that criterion as every statistical test states it
+    # (docs/reliability.md, "Test power").
     image = raybundle.render("furnace", method="path", iterations=64, resolution=(16, 16), seed=5)
-    assert abs(image.mean() - 1.0) < 0.02
+    pixels = image.reshape(-1, image.shape[-1]).mean(axis=1)
+    se = pixels.std(ddof=1) / np.sqrt(pixels.size)
+    print(f"  furnace image mean: resolves ±{500 * se:.2f}% at 5σ (reference 1, standard error {se:.3g})")
+    assert 5 * se <= 0.05
+    assert abs(image.mean() - 1.0) < 5 * se
 
 
 def test_compare_load_scene_and_image_files():

@@ -19,6 +19,9 @@ namespace {
 
 const std::string kSource = RB_SOURCE_DIR;
 constexpr int kSize = 32, kBlock = 8;
+/// Renders per file and samples per pixel each: 24 × 64 resolve ±3.7% of the
+/// glTF's weakest block (the light's), where 12 × 16 resolved ±14%.
+constexpr int kRenders = 24, kSpp = 64;
 
 Film render(const Scene& scene, uint64_t seed, int spp) {
     RenderSettings rs;
@@ -35,7 +38,7 @@ std::vector<std::vector<double>> blockSamples(const Scene& scene, uint64_t seedB
     const int n = kSize / kBlock;
     std::vector<std::vector<double>> out(size_t(n * n));
     for (int r = 0; r < renders; ++r) {
-        const Film f = render(scene, seedBase + uint64_t(r), 16);
+        const Film f = render(scene, seedBase + uint64_t(r), kSpp);
         std::vector<double> blocks(out.size());
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x) blocks[size_t((y / kBlock) * n + x / kBlock)] += double(f.at(x, y).luminance());
@@ -48,23 +51,37 @@ class SameSceneTwoFormats : public ::testing::TestWithParam<std::pair<std::strin
 
 }  // namespace
 
-// 12 independent 16-spp renders of each file; every 8x8 block's mean
-// luminance agrees within 4.5 standard errors of the difference (16 blocks:
-// a false alarm at this level is below 1% even for t-distributed means).
+// kRenders renders of kSpp each per file, render r of both with the same seed: the
+// same scene gives the same paths up to the float rounding of differently
+// ordered triangles, so the per-render differences of a block's luminance
+// cancel most of the noise (common random numbers), and their spread is the
+// standard error of the difference. Every 8x8 block agrees within 4.5 of them
+// (16 blocks: a false alarm at this level is below 1% even for t-distributed
+// means). Independent seeds and 12 × 16 spp resolved only ±13% of the
+// weakest block; the same seeds ±14% of the glTF's (its triangles differ, so
+// its paths part from the OBJ's) and 0 of the pbrt's (the same scene, the
+// same image).
 TEST_P(SameSceneTwoFormats, EveryBlockAgreesWithinNoise) {
     LoadOptions lo;
     lo.width = lo.height = kSize;
     auto a = loadScene(kSource + "/" + GetParam().first, lo);
     auto b = loadScene(kSource + "/" + GetParam().second, lo);
-    const auto sa = blockSamples(*a, 100, 12), sb = blockSamples(*b, 200, 12);
+    const auto sa = blockSamples(*a, 100, kRenders), sb = blockSamples(*b, 100, kRenders);
     double total = 0;
+    std::vector<test::Comparison> blocks;
     for (size_t i = 0; i < sa.size(); ++i) {
-        const test::MeanAndError ma = test::meanAndError(sa[i]), mb = test::meanAndError(sb[i]);
-        const double se = std::hypot(ma.stdError, mb.stdError);
-        EXPECT_LE(std::fabs(ma.mean - mb.mean), 4.5 * se) << "block " << i << ": " << ma.mean << " vs " << mb.mean;
+        std::vector<double> difference;
+        for (size_t r = 0; r < sa[i].size(); ++r) difference.push_back(sa[i][r] - sb[i][r]);
+        const test::MeanAndError d = test::meanAndError(difference), ma = test::meanAndError(sa[i]);
+        EXPECT_LE(std::fabs(d.mean), 4.5 * d.stdError + 1e-9 * ma.mean) << "block " << i << ": " << ma.mean << " vs "
+                                                                         << ma.mean - d.mean;
         total += ma.mean;
+        blocks.push_back({"block " + std::to_string(i), ma.mean, d.stdError});
     }
     EXPECT_GT(total, 0.0);
+    // Blocks under a quarter of the mean block (the dark corners outside the
+    // box) are not asserted.
+    test::expectResolves(test::weakest(blocks, 0.25 * total / double(sa.size())), 4.5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, SameSceneTwoFormats,
