@@ -6,6 +6,7 @@
 #include "rb/sampling/warp.h"
 #include "rb/image/image_io.h"
 #include "rb/scene/loader.h"
+#include "rb/testing/statistics.h"
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/eye_gather.h"
 #include "rb/transport/bundle/transfer.h"
@@ -127,6 +128,7 @@ TEST(Engines, PainterMisordersTiltedPatchesThatOverlapInDepth) {
     double se = std::sqrt(std::max(0.0, sum2 / rasters - mean * mean) / (rasters - 1));
     // k = 4.5 standard errors of the mean over independent rasters.
     EXPECT_NEAR(mean, 1.0, 4.5 * se + 1e-6);
+    test::expectResolves({"exact engine's I_B(-d)", 1.0, se}, 4.5);
 }
 
 
