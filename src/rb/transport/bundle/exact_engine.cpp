@@ -6,12 +6,13 @@
 // overlap.
 //   0. At once, where the map fits with a raster-order copy of its fragments
 //      (ordinary scenes): per patch chunk, rasterize into a list, counting the
-//      fragments of every row, then copy the lists into place in one array:
-//      chunk-major, then by row, patch order within a row. Otherwise: count
-//      the fragments of every chunk and row (rasterizing without storing) and
-//      cut the map into stretches of consecutive rows that fit; a row that
-//      alone does not fit is cut into spans of pixels (one line is never cut);
-//      per stretch, rasterize clipped to it, each fragment straight into place.
+//      fragments of every band of rows, then copy the lists into place in one
+//      array: chunk-major, then by band, patch order within a band.
+//      Otherwise: count the fragments of every chunk and row (rasterizing
+//      without storing) and cut the map into stretches of consecutive rows
+//      that fit; a row that alone does not fit is cut into spans of pixels
+//      (one line is never cut); per stretch, rasterize clipped to it, each
+//      fragment straight into place (by row, or by pixel).
 // Then per stretch (the whole map at once):
 //   1. per block of rows, bucket the fragments by pixel (counting sort) and
 //      sort each pixel's list by (depth, patch id) — the tie on id makes the
@@ -186,7 +187,7 @@ private:
     /// The whole map as one stretch, in one rasterization, where its
     /// fragments fit the budget with a raster-order copy of them
     /// (m_budgetAtOnce): each chunk rasterizes into its own list, counting its
-    /// rows, and the lists are then copied into place. False, with nothing
+    /// bands of rows, and the lists are then copied into place. False, with nothing
     /// transferred, as soon as the fragments may pass that budget (whether a
     /// map near it is taken at once may depend on the threads' timing; the
     /// result does not).

@@ -67,9 +67,10 @@ public:
     virtual void visit(const LineIndex& lines, size_t begin, size_t end) = 0;
 };
 
-/// The exact engine's scratch budget by default: about 7M fragments, which a
-/// 1024² map reaches at a depth complexity near 7 (ordinary scenes: 2–4), so
-/// that they are processed at once.
+/// The exact engine's scratch budget by default: 3.5M fragments taken at once
+/// (with their raster-order copy), 7M at a time in stretches. A 1024² map is
+/// taken at once up to a depth complexity near 3 (the Cornell box: 3), in one
+/// stretch up to 7: ordinary scenes need no second stretch.
 inline constexpr size_t kDefaultMapBytes = size_t(256) << 20;
 
 class VisibilityEngine {
