@@ -66,13 +66,13 @@ inline Comparison weakest(const std::vector<Comparison>& all, double floor = 0) 
 
 /// The power statement of a test, once per quantity it is named after: prints
 /// "NAME: resolves ±X% at kσ (reference R, standard error S)", expects X to be
-/// at most `limit` and returns X (as a fraction). `sigmas` is the multiple of
+/// at most kPowerLimit, without exception, and returns X (as a fraction). `sigmas` is the multiple of
 /// the standard error at which the test's own criterion fails.
-inline double expectResolves(const Comparison& c, double sigmas, double limit = kPowerLimit) {
+inline double expectResolves(const Comparison& c, double sigmas) {
     const double x = resolvedBias(c, sigmas);
     std::printf("  %s: resolves ±%.2f%% at %gσ (reference %.6g, standard error %.3g)\n", c.name.c_str(), 100 * x,
                 sigmas, c.reference, c.stdError);
-    EXPECT_LE(x, limit) << c.name << ": the test cannot see a bias of " << 100 * limit << "%";
+    EXPECT_LE(x, kPowerLimit) << c.name << ": the test cannot see a bias of " << 100 * kPowerLimit << "%";
     return x;
 }
 

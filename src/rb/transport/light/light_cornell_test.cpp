@@ -22,10 +22,16 @@ constexpr int kRes = 48;
 // Independent replicas per method; their spread gives each wall mean's standard error.
 // 8 replicas: 7 degrees of freedom for each standard error.
 constexpr int kReplicas = 8;
-constexpr int kPathSppPerReplica = 128;
-// Auto rays per iteration: 64 chains x 36 = 2304 ≈ kRes² transport rays, so the
-// light methods get 8 x 288 x 2304 ≈ 5.3M transport rays (+ eye shadow rays).
-constexpr int kLightIterationsPerReplica = 288;
+// Samples per replica. Auto rays per iteration: 64 chains x 36 = 2304 ≈ kRes²
+// transport rays, so the diffuse box's light methods get 8 x 288 x 2304 ≈ 5.3M
+// transport rays (+ eye shadow rays). The rough glass block of the materials box
+// is noisy for every estimator: there both get four times as many, so that its
+// mean too resolves ±5% (with the diffuse box's budget it resolved ±8.8–9.4%).
+struct Budget {
+    int pathSpp, lightIterations;
+};
+constexpr Budget kDiffuseBudget{128, 288};
+constexpr Budget kMaterialsBudget{512, 1152};
 // Stated tolerances of the brief: per-wall means within 2%, relative L1 ≤ 5%.
 constexpr double kWallTolerance = 0.02;
 constexpr double kL1Tolerance = 0.05;
@@ -62,23 +68,23 @@ Renders accumulate(const std::vector<Film>& replicas) {
     return r;
 }
 
-Renders renderPathReplicas(const Scene& scene) {
+Renders renderPathReplicas(const Scene& scene, int spp) {
     std::vector<Film> films;
     for (int k = 0; k < kReplicas; ++k) {
         RenderSettings settings;
         settings.method = "path";
         settings.seed = 500 + uint64_t(k);
         auto pt = makePathTracer(scene, settings);
-        for (int i = 0; i < kPathSppPerReplica; ++i) pt->iterate(i);
+        for (int i = 0; i < spp; ++i) pt->iterate(i);
         films.push_back(pt->image());
     }
     return accumulate(films);
 }
 
-Renders renderLightReplicas(const Scene& scene, test::LightMethod method) {
+Renders renderLightReplicas(const Scene& scene, test::LightMethod method, int iterations) {
     std::vector<Film> films;
     for (int k = 0; k < kReplicas; ++k)
-        films.push_back(test::renderLight(method, scene, 900 + uint64_t(k), LightOptions{}, kLightIterationsPerReplica));
+        films.push_back(test::renderLight(method, scene, 900 + uint64_t(k), LightOptions{}, iterations));
     return accumulate(films);
 }
 
@@ -105,18 +111,15 @@ std::unique_ptr<Scene> allMaterials() {
 }
 
 /// Tolerances of one comparison: relative, per wall mean and for the image's
-/// relative L1; and the widest bias the weakest wall's 4σ may let through.
+/// relative L1. The weakest wall's 4σ resolves at most test::kPowerLimit in both.
 struct Criteria {
-    double wall, l1, power;
+    double wall, l1;
 };
 // Diffuse Cornell box: the brief's criteria. Glossy/metal/glass: the gold block and
-// the glass are noisier for both estimators at the same cost, so the stated
-// tolerances are looser there (5% per wall, 7.5% L1; measured figures in the report).
-// Its power too, the one exception to 5% (docs/reliability.md, "Test power"):
-// the rough glass block's light-traced mean resolved ±8.8–9.4% at 4σ, and ±5%
-// would take four times the light iterations (about 150 s more under ASan).
-constexpr Criteria kDiffuse{kWallTolerance, kL1Tolerance, test::kPowerLimit};
-constexpr Criteria kMaterials{0.05, 0.075, 0.10};
+// the glass are noisier for both estimators, so the stated tolerances are looser
+// there (5% per wall, 7.5% L1).
+constexpr Criteria kDiffuse{kWallTolerance, kL1Tolerance};
+constexpr Criteria kMaterials{0.05, 0.075};
 
 /// Channel-average relative L1 of (a - b) against `ref`.
 double relativeL1(const Film& a, const Film& b, const Film& ref) {
@@ -143,9 +146,10 @@ double noiseFloorL1(const Renders& light, const Renders& path) {
     return relativeL1(d, zero, path.average);
 }
 
-void expectAgreement(const Scene& scene, test::LightMethod method, const Renders& path, const Criteria& criteria) {
+void expectAgreement(const Scene& scene, test::LightMethod method, const Renders& path, const Criteria& criteria,
+                     const Budget& budget) {
     std::vector<int> ids = objectPerPixel(scene);
-    Renders light = renderLightReplicas(scene, method);
+    Renders light = renderLightReplicas(scene, method, budget.lightIterations);
     ASSERT_TRUE(light.average.allFinite());
 
     std::vector<test::Comparison> walls;
@@ -173,7 +177,7 @@ void expectAgreement(const Scene& scene, test::LightMethod method, const Renders
         EXPECT_NEAR(l.mean, p.mean, 4 * se);
         walls.push_back({scene.objects()[obj].name, p.mean, se});
     }
-    test::expectResolves(test::weakest(walls), 4, criteria.power);
+    test::expectResolves(test::weakest(walls), 4);
     double l1 = relativeL1(light.average, path.average, path.average);
     std::printf("  relative L1 light vs path: %.4f (noise floor %.4f)\n", l1, noiseFloorL1(light, path));
     EXPECT_LT(l1, criteria.l1);
@@ -187,7 +191,7 @@ const Scene& diffuseScene() {
     return *scene;
 }
 const Renders& diffusePath() {
-    static const Renders r = renderPathReplicas(diffuseScene());
+    static const Renders r = renderPathReplicas(diffuseScene(), kDiffuseBudget.pathSpp);
     return r;
 }
 const Scene& materialsScene() {
@@ -195,21 +199,21 @@ const Scene& materialsScene() {
     return *scene;
 }
 const Renders& materialsPath() {
-    static const Renders r = renderPathReplicas(materialsScene());
+    static const Renders r = renderPathReplicas(materialsScene(), kMaterialsBudget.pathSpp);
     return r;
 }
 
 TEST(LightCornell, SingleRayAgreesWithPathTracerPerWall) {
-    expectAgreement(diffuseScene(), test::LightMethod::SingleRay, diffusePath(), kDiffuse);
+    expectAgreement(diffuseScene(), test::LightMethod::SingleRay, diffusePath(), kDiffuse, kDiffuseBudget);
 }
 TEST(LightCornell, LightTracerAgreesWithPathTracerPerWall) {
-    expectAgreement(diffuseScene(), test::LightMethod::LightTrace, diffusePath(), kDiffuse);
+    expectAgreement(diffuseScene(), test::LightMethod::LightTrace, diffusePath(), kDiffuse, kDiffuseBudget);
 }
 TEST(LightCornellMaterials, SingleRayAgreesWithPathTracerOnPhongGoldGlass) {
-    expectAgreement(materialsScene(), test::LightMethod::SingleRay, materialsPath(), kMaterials);
+    expectAgreement(materialsScene(), test::LightMethod::SingleRay, materialsPath(), kMaterials, kMaterialsBudget);
 }
 TEST(LightCornellMaterials, LightTracerAgreesWithPathTracerOnPhongGoldGlass) {
-    expectAgreement(materialsScene(), test::LightMethod::LightTrace, materialsPath(), kMaterials);
+    expectAgreement(materialsScene(), test::LightMethod::LightTrace, materialsPath(), kMaterials, kMaterialsBudget);
 }
 
 }  // namespace rb
