@@ -3,6 +3,7 @@
 #include "rb/core/error.h"
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,9 +14,13 @@ namespace rb {
 
 namespace fs = std::filesystem;
 
+AtomicFileSet::AtomicFileSet() { m_holdSignals.emplace(m_signal); }
+
 AtomicFileSet::~AtomicFileSet() {
     std::error_code ec;
     for (const auto& staged : m_staged) fs::remove(staged.first, ec);
+    m_holdSignals.reset();
+    if (const int signal = m_signal.load()) std::raise(signal);
 }
 
 void AtomicFileSet::stage(const std::string& path, const std::function<void(const std::string&)>& write) {

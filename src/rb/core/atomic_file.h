@@ -2,10 +2,15 @@
 // Outputs appear whole or not at all: write to a temporary file beside the
 // target, then rename it over the target. Several outputs of one command
 // (an EXR and its PNG, a CSV and its SVG) appear together: all are written
-// first, and only then renamed.
+// first, and only then renamed. While a set lives, SIGINT and SIGTERM wait
+// until its outputs are renamed or removed, so a signal leaves no temporary.
 
+#include "rb/core/stop_signals.h"
+
+#include <atomic>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,10 +19,13 @@ namespace rb {
 
 /// Outputs written now and renamed into place together by commit(). A set
 /// destroyed before commit() (an exception, a later output that failed)
-/// removes its temporaries, so none of its outputs appears.
+/// removes its temporaries, so none of its outputs appears. A SIGINT or
+/// SIGTERM that comes while the set lives is raised again when it ends, after
+/// the renames or the removals: then it acts as it would have (the default ends
+/// the process; the render loop's InterruptGuard stops between iterations).
 class AtomicFileSet {
 public:
-    AtomicFileSet() = default;
+    AtomicFileSet();
     AtomicFileSet(const AtomicFileSet&) = delete;
     AtomicFileSet& operator=(const AtomicFileSet&) = delete;
     ~AtomicFileSet();
@@ -31,6 +39,8 @@ public:
 
 private:
     std::vector<std::pair<std::string, std::string>> m_staged;   // temporary, target
+    std::atomic<int> m_signal{0};
+    std::optional<StopSignalCatch> m_holdSignals;
 };
 
 /// One output on its own: stage, then commit.

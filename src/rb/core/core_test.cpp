@@ -2,10 +2,13 @@
 #include "rb/core/error.h"
 #include "rb/core/frame.h"
 #include "rb/core/memory.h"
+#include "rb/core/stop_signals.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -74,6 +77,85 @@ TEST(AtomicFileSet, AFailedOutputKeepsTheOthersFromAppearing) {
     }
     EXPECT_TRUE(fs::exists(a));
     EXPECT_TRUE(fs::exists(b));
+    fs::remove_all(dir);
+}
+
+// A stop signal that comes while an output is written is held until the
+// output is renamed (or removed, when its writer fails); only then does it
+// act, so it never leaves a temporary or a half-written target.
+namespace {
+std::filesystem::path freshFolder(const char* name) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+std::string contents(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+}  // namespace
+
+TEST(AtomicFileSetDeathTest, ASignalWhileWritingActsOnlyAfterTheRename) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    namespace fs = std::filesystem;
+    const fs::path dir = freshFolder("rb_atomic_signal_test");
+    const std::string target = (dir / "out.exr").string();
+    EXPECT_EXIT(
+        {
+            std::signal(SIGTERM, SIG_DFL);
+            writeAtomically(target, [](const std::string& tmp) {
+                std::raise(SIGTERM);
+                std::ofstream(tmp) << "whole";
+            });
+            std::_Exit(0);  // not reached: the held signal ends the process first
+        },
+        testing::KilledBySignal(SIGTERM), "");
+    EXPECT_EQ(contents(target), "whole");
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "a temporary stayed";
+    fs::remove_all(dir);
+}
+
+// The writer fails after the signal: the temporary goes, then the signal acts.
+// (Each death test has a folder of its own: the child process runs the test's
+// body again up to its death statement.)
+TEST(AtomicFileSetDeathTest, ASignalWhileAWriteFailsActsOnlyAfterTheTemporaryIsRemoved) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    namespace fs = std::filesystem;
+    const fs::path dir = freshFolder("rb_atomic_signal_failed_test");
+    EXPECT_EXIT(
+        {
+            std::signal(SIGINT, SIG_DFL);
+            writeAtomically((dir / "failed.png").string(), [](const std::string& tmp) {
+                std::ofstream(tmp) << "half";
+                std::raise(SIGINT);
+                throw InputError("disk full");
+            });
+            std::_Exit(0);
+        },
+        testing::KilledBySignal(SIGINT), "");
+    EXPECT_TRUE(fs::is_empty(dir)) << "a temporary stayed";
+    fs::remove_all(dir);
+}
+
+// Inside a catch of its own (the render loop's InterruptGuard), the held
+// signal reaches that catch when the outputs are in place, not before.
+TEST(AtomicFileSet, ASignalWhileWritingReachesTheCatchAroundItAfterTheRename) {
+    namespace fs = std::filesystem;
+    const fs::path dir = freshFolder("rb_atomic_catch_test");
+    const std::string target = (dir / "out.exr").string();
+    std::atomic<int> seen{0};
+    {
+        const StopSignalCatch outer(seen);
+        writeAtomically(target, [&](const std::string& tmp) {
+            std::raise(SIGINT);
+            EXPECT_EQ(seen.load(), 0) << "held while the output is written";
+            std::ofstream(tmp) << "whole";
+        });
+        EXPECT_EQ(seen.load(), SIGINT);
+        EXPECT_EQ(contents(target), "whole");
+    }
     fs::remove_all(dir);
 }
 

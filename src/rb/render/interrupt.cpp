@@ -7,27 +7,14 @@ namespace rb {
 
 namespace {
 std::atomic<int> g_signal{0};
-static_assert(std::atomic<int>::is_always_lock_free, "set from a signal handler");
 
-struct sigaction g_previousInt, g_previousTerm;
-
-extern "C" void onInterrupt(int signal) { g_signal.store(signal, std::memory_order_relaxed); }
+std::atomic<int>& cleared() {
+    g_signal.store(0);
+    return g_signal;
+}
 }  // namespace
 
-InterruptGuard::InterruptGuard() {
-    g_signal.store(0);
-    struct sigaction action {};
-    action.sa_handler = onInterrupt;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;  // the second signal is the default one
-    sigaction(SIGINT, &action, &g_previousInt);
-    sigaction(SIGTERM, &action, &g_previousTerm);
-}
-
-InterruptGuard::~InterruptGuard() {
-    sigaction(SIGINT, &g_previousInt, nullptr);
-    sigaction(SIGTERM, &g_previousTerm, nullptr);
-}
+InterruptGuard::InterruptGuard() : m_catch(cleared()) {}
 
 int interruptSignal() { return g_signal.load(std::memory_order_relaxed); }
 
