@@ -20,13 +20,14 @@ declare -A configs=(
   ["bundle (default)"]=""
   ["bundle --final-gather on"]="--final-gather on"
   ["bundle --final-gather on --final-gather-from 0"]="--final-gather on --final-gather-from 0 --final-gather-shrink 100"
+  ["bundle (one 408² map; patch shadow rays every iteration)"]="--transfer-map-resolution 408 --patch-direct-every 1"
   ["bundle (defaults before issue 11)"]="--gather patch --sequence pcg --average-direct off --eye-direct-every 1 --split-contacts off --max-edge-fraction 0 --final-gather off"
   ["bundle pure (--direct bundle)"]="--direct bundle"
   ["path tracer"]="--method path"
 )
 # RB_LABELS: a |-separated subset of the labels above (default: all). Labels
 # hold no comma: they are a CSV field.
-IFS='|' read -r -a labels <<< "${RB_LABELS:-bundle (default)|bundle --final-gather on|bundle --final-gather on --final-gather-from 0|bundle (defaults before issue 11)|bundle pure (--direct bundle)|path tracer}"
+IFS='|' read -r -a labels <<< "${RB_LABELS:-bundle (default)|bundle (one 408² map; patch shadow rays every iteration)|bundle --final-gather on|bundle --final-gather on --final-gather-from 0|bundle (defaults before issue 11)|bundle pure (--direct bundle)|path tracer}"
 echo "method,time_budget_s,wall_s,rel_l1" > "$tmp/out.csv"
 for label in "${labels[@]}"; do
   for t in "${times[@]}"; do

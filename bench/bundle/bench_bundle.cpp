@@ -65,7 +65,9 @@ void BM_BundleIteration(benchmark::State& state) {
 /// The Cornell box as `raybundle render cornell --resolution 256x256` runs it
 /// (10k patches, its own map resolution, 2 threads). Args: gather (0 line, the
 /// default; 1 patch), eye direct light every K-th iteration, final gather (0
-/// off; 1 in every iteration, as the default runs from the 1000th estimate on).
+/// off; 1 in every iteration, as the default runs from the 1000th estimate on),
+/// oneMap (1: the defaults before the transfer map and patch-direct-every: one
+/// map for every iteration, the patches' shadow rays in every one).
 void BM_DefaultCornell256(benchmark::State& state) {
     const Scene& scene = cornell(10000, 256);
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
@@ -75,6 +77,10 @@ void BM_DefaultCornell256(benchmark::State& state) {
     options.eyeDirectEvery = int(state.range(1));
     options.finalGather = state.range(2) == 1 ? BundleOptions::FinalGatherMode::On : BundleOptions::FinalGatherMode::Off;
     options.finalGatherFrom = 0;
+    if (state.range(3) == 1) {
+        options.transferMapResolution = defaultMapResolution(scene.patches().size());
+        options.patchDirectEvery = 1;
+    }
     measure(state, scene, settings, options);
 }
 
@@ -108,8 +114,9 @@ void report(benchmark::State& state, const BundleIteration& it, int64_t n) {
 }
 
 BENCHMARK(BM_DefaultCornell256)
-    ->ArgNames({"patchGather", "directEvery", "finalGather"})
-    ->ArgsProduct({{0, 1}, {1, 8}, {0, 1}})
+    ->ArgNames({"patchGather", "directEvery", "finalGather", "oneMap"})
+    ->ArgsProduct({{0, 1}, {1, 8}, {0, 1}, {0}})
+    ->Args({0, 8, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);

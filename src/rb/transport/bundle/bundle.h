@@ -22,8 +22,15 @@
 namespace rb {
 
 struct BundleOptions {
-    /// Visibility map is N×N; 0 = defaultMapResolution(patch count).
+    /// Visibility map is N×N in the iterations whose lines the eye's per-point
+    /// gather reads; 0 = defaultMapResolution(patch count).
     int mapResolution = 0;
+    /// The map of the other iterations, which only the patches read; 0 = half
+    /// of mapResolution (at least 64). A patch's transfer is unbiased at any
+    /// resolution and its noise per iteration changes little with it, while
+    /// its cost is mostly the map's; the per-point gather resolves the image
+    /// at its own map's resolution (docs/experiments.md).
+    int transferMapResolution = 0;
     /// exact: per-pixel fragment lists sorted by depth; painter: the paper's
     /// centroid-sorted id buffer (approximate where patches overlap in depth).
     enum class Engine { Exact, Painter } engine = Engine::Exact;
@@ -104,6 +111,12 @@ struct BundleOptions {
     /// With Direct::Shadow: diffuse patches send the average of all their
     /// shadow-ray estimates so far, not only this iteration's (DirectAverage).
     bool averageDirect = true;
+    /// With Direct::Shadow and averageDirect: the diffuse patches' shadow rays
+    /// run in every k-th source iteration only; in between those patches send
+    /// their average as it is. It stays unbiased (the average is of unbiased
+    /// estimates whatever their number), and the rays cost a third of an
+    /// iteration where the map is small (docs/experiments.md).
+    int patchDirectEvery = 8;
     /// How the iterations are combined [SK98 §2.1; docs/algorithms.md].
     /// Normal: L_n = Le + T*_n L_{n-1}, the image is the average of the n estimates.
     /// Semi: the radiance carried on is itself the running average,
@@ -131,7 +144,11 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         choiceOption<O>("transfer", &O::twoWay, {{"two-way", true}, {"one-way", false}},
                         "transfer along +d and -d at once (w = 2π) or along +d only (w = 4π)"),
         numberOption<O>("map-resolution", &O::mapResolution, 0, 8192,
-                        "visibility map N x N (0 = from the patch count)"),
+                        "visibility map N x N of the iterations the per-point gather reads (0 = from the patch "
+                        "count)"),
+        numberOption<O>("transfer-map-resolution", &O::transferMapResolution, 0, 8192,
+                        "visibility map of the other iterations, which only the patches read (0 = half of "
+                        "map-resolution, at least 64)"),
         numberOption<O>("map-memory", &O::mapMemory, 0, 1e6,
                         "exact engine: MiB of the map's lines at once (0 = 256); a deeper map is processed a "
                         "stretch of rows at a time, with the same image"),
@@ -170,6 +187,9 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         switchOption<O>("average-direct", &O::averageDirect,
                         "direct shadow: diffuse patches send the average of their shadow-ray estimates (on) or "
                         "only this iteration's (off)"),
+        numberOption<O>("patch-direct-every", &O::patchDirectEvery, 1, 1000000,
+                        "direct shadow, average-direct on: the diffuse patches' shadow rays run in every K-th "
+                        "iteration only, their average in between"),
         schemeRow<O>(&O::scheme),
         walkLengthRow<O>(&O::walkLength),
     };
@@ -186,6 +206,9 @@ size_t mapMemoryBytes(const BundleOptions& options);
 /// square is about 2–4× the projected area of a closed room, and a patch is seen
 /// from both sides, so a typical patch is hit by a few lines per iteration.
 int defaultMapResolution(size_t patches);
+
+/// transferMapResolution = 0: max(64, N / 2) for the gather's map N.
+int defaultTransferMapResolution(int mapResolution);
 
 /// k for gatherEvery = 0: ceil(20 P / N²) in [1, 8] for P pixels and an N×N map.
 /// One gather pass costs about 3.5 P/N² of an iteration (76 ns per pixel

@@ -39,6 +39,7 @@ public:
     std::string describe() const override {
         std::ostringstream os;
         os << m_iteration.options().describe() << " map=" << m_iteration.mapResolution()
+           << " transfer-map=" << m_iteration.transferMapResolution()
            << " sequence=" << m_sequenceName << " patches=" << m_iteration.geometry().size()
            << " bytes/patch=" << m_iteration.bytesPerPatch();
         return os.str();

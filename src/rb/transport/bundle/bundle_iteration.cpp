@@ -51,6 +51,8 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
       m_seed(settings.seed),
       m_mapResolution(options.mapResolution > 0 ? options.mapResolution
                                                 : defaultMapResolution(scene.patches().size())),
+      m_transferMapResolution(options.transferMapResolution > 0 ? options.transferMapResolution
+                                                                : defaultTransferMapResolution(m_mapResolution)),
       m_shadowMaterial(shadowMaterials(scene, options)),
       m_geometry(sceneGeometry(scene, m_shadowMaterial)),
       m_directions(directions ? std::move(directions) : std::make_unique<EpochStrataSequence>(
@@ -88,6 +90,8 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     if (m_options.gatherEvery == 0) m_options.gatherEvery = defaultGatherEvery(pixels, m_mapResolution);
     if (options.eyeDirectEvery < 1)
         throw ParameterError("eye-direct-every", "must be >= 1, got " + std::to_string(options.eyeDirectEvery));
+    if (options.patchDirectEvery < 1)
+        throw ParameterError("patch-direct-every", "must be >= 1, got " + std::to_string(options.patchDirectEvery));
     // L_0 = Le (transported part, plus the direct light D), known along the
     // first pair ±d_1 only.
     m_d = uniformSphere(m_directions->next2D());
@@ -97,10 +101,10 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     reflect(m_geometry, none, m_d, m_d, m_weight, m_options.twoWay, m_L, m_direct ? &m_D : nullptr);
 }
 
-MapFrame BundleIteration::nextMapFrame() {
+MapFrame BundleIteration::nextMapFrame(int resolution) {
     float angle = kTwoPi * m_rasterRng.next1D();
     Vec2 jitter = m_rasterRng.next2D();
-    return makeMapFrame(m_d, m_geometry.center, m_geometry.radius, m_mapResolution, angle, jitter);
+    return makeMapFrame(m_d, m_geometry.center, m_geometry.radius, resolution, angle, jitter);
 }
 
 void BundleIteration::step(bool estimateImage) {
@@ -119,12 +123,13 @@ void BundleIteration::step(bool estimateImage) {
     // 1–2. Visibility map and transfer along ±d. The eye's per-point gather
     // reads the lines during the transfer, which may keep only a stretch of
     // them at a time (LineVisitor).
-    MapFrame map = nextMapFrame();
+    const bool lines = m_options.gather == BundleOptions::Gather::Line && m_engine->ordersLines();
+    const bool gathers = estimateImage && lines && m_bundleSum.count % m_options.gatherEvery == 0;
+    MapFrame map = nextMapFrame(gathers ? m_mapResolution : m_transferMapResolution);
     TransferJob job{m_geometry, map, m_L, m_scene.environment(), m_options.twoWay};
     std::optional<GatherLines> lineSet;
     EyeGatherPass gather;
-    const bool lines = m_options.gather == BundleOptions::Gather::Line && m_engine->ordersLines();
-    if (estimateImage && lines && m_bundleSum.count % m_options.gatherEvery == 0) {
+    if (gathers) {
         // Braces: clang 15 has no aggregate initialization from parentheses.
         lineSet.emplace(GatherLines{map, m_geometry, m_L, m_scene.environment(),
                                     gatherRadius(m_options.gatherRadius, m_gatherSum.count)});
@@ -166,7 +171,8 @@ void BundleIteration::step(bool estimateImage) {
     const bool withSource = (m_iterations + 1) % D == 0;
     if (m_direct && withSource) {
         auto t2 = Clock::now();
-        m_direct->patchDirect(next, m_iterations + 1, m_D, directAverage());
+        const bool sampleAveraged = (m_iterations + 1) % (int64_t(D) * m_options.patchDirectEvery) == 0;
+        m_direct->patchDirect(next, m_iterations + 1, m_D, directAverage(), sampleAveraged);
         m_times.direct += std::chrono::duration<double>(Clock::now() - t2).count();
     }
     auto t1 = Clock::now();

@@ -59,6 +59,7 @@ public:
     const PatchGeometry& geometry() const { return m_geometry; }
     const BundleOptions& options() const { return m_options; }
     int mapResolution() const { return m_mapResolution; }
+    int transferMapResolution() const { return m_transferMapResolution; }
     /// The shadow-ray direct light, or nullptr (Direct::Bundle, or no emitter small enough).
     const DirectLight* directLight() const { return m_direct.get(); }
 
@@ -90,7 +91,7 @@ public:
     }
 
 private:
-    MapFrame nextMapFrame();
+    MapFrame nextMapFrame(int resolution);
     DirectAverage* directAverage() { return m_options.averageDirect ? &m_directAverage : nullptr; }
 
     const Scene& m_scene;
@@ -98,6 +99,7 @@ private:
     float m_weight;
     uint64_t m_seed;
     int m_mapResolution;
+    int m_transferMapResolution;   ///< BundleOptions::transferMapResolution
     std::vector<uint8_t> m_shadowMaterial;  ///< shadowMaterials(): before m_geometry, which uses it
     PatchGeometry m_geometry;
     std::unique_ptr<PointSequence> m_directions;

@@ -34,6 +34,8 @@ int defaultMapResolution(size_t patches) {
     return int(std::clamp(n, 128.0, 1024.0));
 }
 
+int defaultTransferMapResolution(int mapResolution) { return std::max(64, mapResolution / 2); }
+
 int defaultGatherEvery(size_t pixels, int mapResolution) {
     const double lines = double(mapResolution) * double(mapResolution);
     return int(std::clamp(std::ceil(20.0 * double(pixels) / std::max(lines, 1.0)), 1.0, 8.0));

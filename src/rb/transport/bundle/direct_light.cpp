@@ -22,6 +22,13 @@ uint64_t splitMix64(uint64_t x) {
     return x ^ (x >> 31);
 }
 double toUnit(uint64_t x) { return double(x >> 11) * 0x1p-53; }
+
+/// f·Ē of diffuse patch i on the side each of ±d leaves from (`plusFront`: +d
+/// leaves from its front); fOverCount is its diffuse f over the estimates' count.
+void sendAverage(const DirectAverage& average, size_t i, Rgb fOverCount, bool plusFront, Rgb& plus, Rgb& minus) {
+    plus = fOverCount * (plusFront ? average.front[i] : average.back[i]);
+    minus = fOverCount * (plusFront ? average.back[i] : average.front[i]);
+}
 }  // namespace
 
 Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit) {
@@ -61,14 +68,16 @@ DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, std:
     m_sampler = EmitterSampler(scene.patches(), shadow);
 }
 
-void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average) const {
+void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average,
+                              bool sampleAveraged) const {
     const size_t n = m_geometry.size();
     out.resize(n);
     if (m_sampler.empty()) return;
     if (average) {
         average->front.resize(n);
         average->back.resize(n);
-        ++average->count;
+        if (average->count == 0) sampleAveraged = true;  // the average needs a first estimate
+        if (sampleAveraged) ++average->count;
     }
     const float invCount = average ? 1.0f / float(average->count) : 0.0f;
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
@@ -79,13 +88,18 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
             for (size_t i = lo; i < hi; ++i) {
                 out.plus[i] = out.minus[i] = Rgb();
                 const Patch& patch = m_geometry.patches[i];
-                Vec3 x = patch.point(uniformTriangle(rng.next2D()));
-                EmitterConnection e = connectToEmitter(m_sampler, x, rng);
                 const Frame& f = m_geometry.frames[i];
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
                 const bool averaged = average && m.diffuse;
+                const Vec3 out1 = f.toLocal(d);
+                if (averaged && !sampleAveraged) {
+                    sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
+                    continue;
+                }
+                Vec3 x = patch.point(uniformTriangle(rng.next2D()));
+                EmitterConnection e = connectToEmitter(m_sampler, x, rng);
                 Rgb G;  // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
-                Vec3 in, out1 = f.toLocal(d);
+                Vec3 in;
                 if (e.valid()) {
                     in = f.toLocal(e.wi);
                     Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
@@ -101,11 +115,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 }
                 if (!averaged) continue;
                 if (!G.isBlack()) (in.z > 0 ? average->front[i] : average->back[i]) += G;
-                // f·Ē on the side each of ±d leaves from.
-                const Rgb& toPlus = out1.z > 0 ? average->front[i] : average->back[i];
-                const Rgb& toMinus = out1.z > 0 ? average->back[i] : average->front[i];
-                out.plus[i] = (m.diffuseF * invCount) * toPlus;
-                out.minus[i] = (m.diffuseF * invCount) * toMinus;
+                sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
             }
         }
     }, tbb::simple_partitioner());

@@ -72,7 +72,10 @@ public:
     /// (seed, iteration, chunk of kPatchChunk patches).
     /// With `average`, diffuse patches add this estimate of E to it and send
     /// the average instead (DirectAverage); others keep the fresh estimate.
-    void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average = nullptr) const;
+    /// With `average` and not `sampleAveraged`, the diffuse patches cast no
+    /// shadow ray and send the average as it is (BundleOptions::patchDirectEvery).
+    void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average = nullptr,
+                     bool sampleAveraged = true) const;
 
     /// (T Le_S) at the visible point of item sample s toward the eye: NEE on the
     /// shadow emitters, and for non-diffuse BSDFs also one BSDF-sampled ray,

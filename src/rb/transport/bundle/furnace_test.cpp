@@ -129,7 +129,9 @@ TEST(Furnace, EyeEstimatesMatchLeOverOneMinusRho) {
 // Direct light by shadow rays with every patch an emitter: D is then the light
 // of the whole sphere, ρ Le, and the bundles must carry only the rest. Counting
 // Le twice would give (Le + ρ Le)/(1-ρ); dropping the emitters' reflected light,
-// Le(1+ρ). Both lie far outside the tolerance.
+// Le(1+ρ). Both lie far outside the tolerance. The patches cast their shadow
+// rays in every 8th iteration only (the default patch-direct-every): an
+// average divided by the iterations instead of its estimates is 8x too dark.
 TEST(Furnace, ShadowRayDirectLightMatchesLeOverOneMinusRho) {
     const auto shadow = BundleOptions::Direct::Shadow;
     const auto exact = BundleOptions::Engine::Exact;
