@@ -65,6 +65,13 @@ if(RB_BUILD_TESTS)
   # optimized stage of scripts/test.sh builds only those; every other test
   # runs in the sanitizer build, which compiles everything.
   add_custom_target(rb_slow_suite)
+  # What every test program links: GoogleTest's main, and its header
+  # precompiled once per program. Parsing gtest.h is about 1.9 s of each test
+  # file's 2.7 s floor under clang with the sanitizers (docs/performance.md,
+  # "Build time").
+  add_library(rb_test_main INTERFACE)
+  target_link_libraries(rb_test_main INTERFACE GTest::gtest_main)
+  target_precompile_headers(rb_test_main INTERFACE <gtest/gtest.h>)
 endif()
 
 if(RB_BUILD_PYTHON)

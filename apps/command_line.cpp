@@ -1,5 +1,5 @@
-// Every subcommand's flags, registered with CLI11. They live in this one
-// translation unit, with main's parse in raybundle.cpp, because CLI11 2.1 is
+// Every subcommand's flags, registered with CLI11, and the parse of the
+// command line. They live in this one translation unit because CLI11 2.1 is
 // header-only: each file that includes it compiles its parser again, about
 // 8 s with GCC -O2 and 25–50 s under the sanitizers (docs/performance.md,
 // "Build time"). The commands' run() and the flag helpers ask which flags were
@@ -14,7 +14,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <map>
+#include <new>
 #include <set>
 #include <string>
 #include <vector>
@@ -174,6 +176,62 @@ void CheckpointFlags::add(CLI::App& app) {
     app.add_option("--resume", m_resume,
                    "Continue the render saved in a checkpoint FILE with its settings; give the scene and its flags "
                    "again; --iterations and --time may grow (the time counts every run)");
+}
+
+int runCommandLine(int argc, char** argv) {
+    CLI::App app{"raybundle: physically based global illumination by stochastic iteration"};
+    app.require_subcommand(1);
+    // CLI11's own errors in the one-line form of every other error (before the
+    // subcommands, which inherit it).
+    app.failure_message([](const CLI::App*, const CLI::Error& e) {
+        return std::string("raybundle: error: ") + e.what() + "\n";
+    });
+    RenderCommand render(app);
+    InfoCommand info(app);
+    CompareCommand compare(app);
+    ConvergeCommand converge(app);
+    PlotCommand plot(app);
+    ConvertCommand convert(app);
+    MergeCommand merge(app);
+    render.invocation = merge.invocation = commandLineText(argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::Success& e) {  // --help-method
+        return app.exit(e);
+    } catch (const InputError& e) {  // a flag's callback, e.g. --help-method with an unknown method
+        std::fprintf(stderr, "raybundle: %s\n", e.what());
+        return kInputErrorExitCode;
+    } catch (const CLI::ParseError& e) {
+        // Every user mistake exits with 2, CLI11's own codes included.
+        app.exit(e);
+        return kInputErrorExitCode;
+    }
+    try {
+        if (app.got_subcommand(render.app)) return render.run();
+        if (app.got_subcommand(info.app)) return info.run();
+        if (app.got_subcommand(compare.app)) return compare.run();
+        if (app.got_subcommand(converge.app)) return converge.run();
+        if (app.got_subcommand(plot.app)) return plot.run();
+        if (app.got_subcommand(convert.app)) return convert.run();
+        if (app.got_subcommand(merge.app)) return merge.run();
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "raybundle: %s\n", e.what());
+        return kInputErrorExitCode;
+    } catch (const std::bad_alloc&) {
+        // What the estimates before allocation (core/memory.h) did not foresee,
+        // such as a scene file too large to read: a resource limit, not a bug.
+        std::fprintf(stderr, "raybundle: error: out of memory; lower the resolution, --eye-samples, "
+                             "--map-resolution or --patches, or read a smaller scene\n");
+        return kInputErrorExitCode;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "raybundle: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 1;
 }
 
 }  // namespace rb::cli

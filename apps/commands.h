@@ -79,4 +79,8 @@ struct PlotCommand {
     std::string xColumn = "seconds", yColumn = "relative_l1", groupColumn = "sequence";
 };
 
+/// The whole command line: parses it, runs the subcommand and returns the
+/// process's exit code (2 for every user mistake, CLI11's own included).
+int runCommandLine(int argc, char** argv);
+
 }  // namespace rb::cli

@@ -16,7 +16,7 @@ function(rb_module)
       set(M_TEST_LABELS unit)
     endif()
     add_executable(${target}_tests ${M_TESTS})
-    target_link_libraries(${target}_tests PRIVATE ${target} ${M_TEST_DEPS} rb_warnings GTest::gtest_main)
+    target_link_libraries(${target}_tests PRIVATE ${target} ${M_TEST_DEPS} rb_warnings rb_test_main)
     gtest_discover_tests(${target}_tests PROPERTIES LABELS "${M_TEST_LABELS}" DISCOVERY_TIMEOUT 60
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     if(M_TEST_LABELS MATCHES "slow|python|mpi")

@@ -16,7 +16,7 @@ endif()
 
 if(RB_BUILD_TESTS)
   add_executable(fuzz_corpus_tests corpus_test.cpp)
-  target_link_libraries(fuzz_corpus_tests PRIVATE rb_fuzz_targets GTest::gtest_main rb_warnings)
+  target_link_libraries(fuzz_corpus_tests PRIVATE rb_fuzz_targets rb_test_main rb_warnings)
   target_compile_definitions(fuzz_corpus_tests PRIVATE RB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(fuzz_corpus_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

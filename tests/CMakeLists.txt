@@ -1,7 +1,7 @@
 # End-to-end tests of the raybundle binary: exit codes, one-line errors, no
 # partial outputs, determinism across runs.
 add_executable(cli_tests cli_test.cpp cli_memory_test.cpp cli_determinism_test.cpp merge_test.cpp)
-target_link_libraries(cli_tests PRIVATE rb_image GTest::gtest_main rb_warnings)
+target_link_libraries(cli_tests PRIVATE rb_image rb_test_main rb_warnings)
 target_compile_definitions(cli_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundle>"
   RB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests raybundle)
@@ -11,7 +11,7 @@ add_subdirectory(scenes)
 # The same under mpirun: one chain per rank (docs/cluster.md).
 if(RB_MPI)
   add_executable(mpi_tests mpi_test.cpp)
-  target_link_libraries(mpi_tests PRIVATE rb_image GTest::gtest_main rb_warnings)
+  target_link_libraries(mpi_tests PRIVATE rb_image rb_test_main rb_warnings)
   target_compile_definitions(mpi_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundle>"
     RB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_tests raybundle)

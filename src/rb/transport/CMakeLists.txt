@@ -10,7 +10,7 @@ rb_module(NAME transport
 # Ranks merged against one long chain, every method: seconds, label stat.
 if(RB_BUILD_TESTS)
   add_executable(rb_transport_stat_tests rank_merge_test.cpp)
-  target_link_libraries(rb_transport_stat_tests PRIVATE rb_transport rb_warnings GTest::gtest_main)
+  target_link_libraries(rb_transport_stat_tests PRIVATE rb_transport rb_warnings rb_test_main)
   gtest_discover_tests(rb_transport_stat_tests PROPERTIES LABELS stat DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()

@@ -34,7 +34,7 @@ rb_module(NAME bundle
 # which makes the reference once; the rest one process per test.
 if(RB_BUILD_TESTS)
   add_executable(rb_bundle_slow_tests cornell_test.cpp scheme_cornell_test.cpp indirect_test.cpp environment_test.cpp)
-  target_link_libraries(rb_bundle_slow_tests PRIVATE rb_bundle rb_path_tracer rb_warnings GTest::gtest_main)
+  target_link_libraries(rb_bundle_slow_tests PRIVATE rb_bundle rb_path_tracer rb_warnings rb_test_main)
   # Longest first: ctest -j starts the tests of higher COST first.
   set(shared_reference_suites IndirectSlow CornellSlow GlowingBoxSlow)
   list(JOIN shared_reference_suites ".*:" shared_filter)

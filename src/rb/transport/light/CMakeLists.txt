@@ -11,7 +11,7 @@ rb_module(NAME light
 # One process per suite: its two tests share one path-traced reference.
 if(RB_BUILD_TESTS)
   add_executable(rb_light_slow_tests light_cornell_test.cpp)
-  target_link_libraries(rb_light_slow_tests PRIVATE rb_light rb_path_tracer rb_warnings GTest::gtest_main)
+  target_link_libraries(rb_light_slow_tests PRIVATE rb_light rb_path_tracer rb_warnings rb_test_main)
   foreach(suite LightCornell LightCornellMaterials)
     add_test(NAME ${suite} COMMAND rb_light_slow_tests --gtest_filter=${suite}.*
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
