@@ -3,6 +3,7 @@
 #include "rb/core/frame.h"
 #include "rb/core/memory.h"
 #include "rb/core/stop_signals.h"
+#include "rb/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 
@@ -84,6 +85,8 @@ TEST(AtomicFileSet, AFailedOutputKeepsTheOthersFromAppearing) {
 // output is renamed (or removed, when its writer fails); only then does it
 // act, so it never leaves a temporary or a half-written target.
 namespace {
+/// A folder of a fixed name, not test::TempDir's per-process one: a death
+/// test's child process runs the test's body again and must find the same folder.
 std::filesystem::path freshFolder(const char* name) {
     namespace fs = std::filesystem;
     fs::path dir = fs::temp_directory_path() / name;
@@ -142,9 +145,8 @@ TEST(AtomicFileSetDeathTest, ASignalWhileAWriteFailsActsOnlyAfterTheTemporaryIsR
 // Inside a catch of its own (the render loop's InterruptGuard), the held
 // signal reaches that catch when the outputs are in place, not before.
 TEST(AtomicFileSet, ASignalWhileWritingReachesTheCatchAroundItAfterTheRename) {
-    namespace fs = std::filesystem;
-    const fs::path dir = freshFolder("rb_atomic_catch_test");
-    const std::string target = (dir / "out.exr").string();
+    const test::TempDir dir("atomic_catch");
+    const std::string target = dir.path("out.exr");
     std::atomic<int> seen{0};
     {
         const StopSignalCatch outer(seen);
@@ -156,7 +158,6 @@ TEST(AtomicFileSet, ASignalWhileWritingReachesTheCatchAroundItAfterTheRename) {
         EXPECT_EQ(seen.load(), SIGINT);
         EXPECT_EQ(contents(target), "whole");
     }
-    fs::remove_all(dir);
 }
 
 TEST(WriteAtomically, MissingFolderIsAnInputError) {
