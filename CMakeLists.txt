@@ -11,6 +11,9 @@ endif()
 option(RB_WERROR "Treat warnings as errors" OFF)
 option(RB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RB_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The slow and MPI test programs run in the optimized build (scripts/test.sh);
+# the sanitizer configuration leaves them out, which spares CI their compile.
+option(RB_BUILD_SLOW_TESTS "Build the test programs labelled slow and mpi (needs RB_BUILD_TESTS)" ON)
 option(RB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(RB_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
 option(RB_FUZZ "Build the libFuzzer programs of the scene readers (clang only; fuzz/; implies RB_SANITIZE)" OFF)

@@ -5,7 +5,8 @@
 #                      -O1 -g1 (line tables: reports keep file:line), the tests, the
 #                      benchmarks (compiled, not run: timings under ASan mean nothing), and
 #                      the libFuzzer programs of the scene readers (fuzz_*, which
-#                      scripts/fuzz.sh runs; the code is instrumented for them).
+#                      scripts/fuzz.sh runs; the code is instrumented for them). Not the
+#                      slow and MPI test programs: they run in the optimized build.
 #                      clang compiles this configuration about 1.8x faster than GCC.
 # Extra arguments are passed to `cmake --build` (for example --target raybundle).
 set -euo pipefail
@@ -15,7 +16,7 @@ shift || true
 case "$config" in
   release) flags=(-DCMAKE_BUILD_TYPE=Release -DRB_WERROR=ON) ;;
   # No Python module under the sanitizers: the interpreter would need libasan preloaded.
-  asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB_WERROR=ON -DRB_SANITIZE=ON -DRB_FUZZ=ON -DRB_BUILD_BENCH=ON
+  asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB_WERROR=ON -DRB_SANITIZE=ON -DRB_FUZZ=ON -DRB_BUILD_BENCH=ON -DRB_BUILD_SLOW_TESTS=OFF
                   -DRB_BUILD_PYTHON=OFF -DCMAKE_CXX_COMPILER=clang++-15 "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1") ;;
   *) echo "build.sh: unknown configuration '$config' (release, asan)" >&2; exit 2 ;;
 esac

@@ -9,7 +9,7 @@ gtest_discover_tests(cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_subdirectory(scenes)
 
 # The same under mpirun: one chain per rank (docs/cluster.md).
-if(RB_MPI)
+if(RB_MPI AND RB_BUILD_SLOW_TESTS)
   add_executable(mpi_tests mpi_test.cpp)
   target_link_libraries(mpi_tests PRIVATE rb_image rb_test_main rb_warnings)
   target_compile_definitions(mpi_tests PRIVATE RB_CLI_PATH="$<TARGET_FILE:raybundle>"

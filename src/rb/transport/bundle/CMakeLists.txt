@@ -32,7 +32,7 @@ rb_module(NAME bundle
 # Cross-method comparison with the path tracer: minutes, so its own binary and label.
 # The suites whose tests share a path-traced reference run as one process each,
 # which makes the reference once; the rest one process per test.
-if(RB_BUILD_TESTS)
+if(RB_BUILD_TESTS AND RB_BUILD_SLOW_TESTS)
   add_executable(rb_bundle_slow_tests cornell_test.cpp scheme_cornell_test.cpp indirect_test.cpp environment_test.cpp)
   target_link_libraries(rb_bundle_slow_tests PRIVATE rb_bundle rb_path_tracer rb_warnings rb_test_main)
   # Longest first: ctest -j starts the tests of higher COST first.

@@ -9,7 +9,7 @@ rb_module(NAME light
 # Cross-method comparison with the path tracer on the Cornell box: a minute in the
 # optimized build, so the slow label (it runs there, not under the sanitizers).
 # One process per suite: its two tests share one path-traced reference.
-if(RB_BUILD_TESTS)
+if(RB_BUILD_TESTS AND RB_BUILD_SLOW_TESTS)
   add_executable(rb_light_slow_tests light_cornell_test.cpp)
   target_link_libraries(rb_light_slow_tests PRIVATE rb_light rb_path_tracer rb_warnings rb_test_main)
   foreach(suite LightCornell LightCornellMaterials)
