@@ -15,6 +15,7 @@
 //   [0x2d1 · 2^52, +2^52)         the patches' shadow rays: (iteration << 20) + chunk
 //   [0x2e1 · 2^52, +2^52)         the eye's shadow rays: (round << 20) + row task
 //   [0x2f1 · 2^52, +2^52)         the final gather's rays: (round << 20) + row task
+//   [0x2c1 · 2^52, +2^52)         the item buffer's retraces: (retrace << 24) + image row
 //
 // Across the chains of one run (MPI ranks, `--rank`) the seed differs
 // instead: rankSeed(seed, rank) seeds chain `rank`, and every stream above
@@ -34,6 +35,7 @@ inline constexpr uint64_t kItemBuffer = 0x17e3b0000ull;
 inline constexpr uint64_t kPatchDirect = 0x2d1ull << 52;
 inline constexpr uint64_t kEyeDirect = 0x2e1ull << 52;
 inline constexpr uint64_t kFinalGather = 0x2f1ull << 52;
+inline constexpr uint64_t kItemRetrace = 0x2c1ull << 52;
 
 /// Light chain c of the light methods.
 constexpr uint64_t lightChain(uint64_t chain) { return chain; }
@@ -43,6 +45,8 @@ constexpr uint64_t pathTile(uint64_t index, uint64_t tiles, uint64_t tile) { ret
 constexpr uint64_t directView(uint64_t pixel) { return kDirectView + pixel; }
 /// Image row y of the item buffer.
 constexpr uint64_t itemBufferRow(uint64_t y) { return kItemBuffer + y; }
+/// Image row y of the item buffer's retrace number `retrace` (< 2^28) of a run.
+constexpr uint64_t itemBufferRetrace(uint64_t retrace, uint64_t y) { return kItemRetrace + (retrace << 24) + y; }
 /// The patches' shadow rays of one iteration, chunk by chunk.
 constexpr uint64_t patchDirect(uint64_t iteration, uint64_t chunk) { return kPatchDirect + (iteration << 20) + chunk; }
 /// The eye's shadow rays of one round, row task by row task.

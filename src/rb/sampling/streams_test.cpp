@@ -23,7 +23,8 @@ void expectDisjoint(const std::vector<Range>& uses) {
 
 TEST(Streams, TheUsesOfOneRunHaveDisjointRanges) {
     // The largest counts a run may reach: 2^20 chunks or row tasks per
-    // iteration, 2^32 iterations, 2^24 image rows, 2^20 pixels twice over.
+    // iteration, 2^32 iterations, 2^24 image rows, 2^20 pixels twice over,
+    // 2^28 retraces of the item buffer.
     const uint64_t iterations = uint64_t(1) << 32, perIteration = uint64_t(1) << 20;
     // A bundle run: one of the sequences, and its own streams.
     expectDisjoint({
@@ -36,6 +37,8 @@ TEST(Streams, TheUsesOfOneRunHaveDisjointRanges) {
         {"patch direct", streams::patchDirect(0, 0), streams::patchDirect(iterations - 1, perIteration - 1)},
         {"eye direct", streams::eyeDirect(0, 0), streams::eyeDirect(iterations - 1, perIteration - 1)},
         {"final gather", streams::finalGather(0, 0), streams::finalGather(iterations - 1, perIteration - 1)},
+        {"item retraces", streams::itemBufferRetrace(0, 0),
+         streams::itemBufferRetrace((uint64_t(1) << 28) - 1, (uint64_t(1) << 24) - 1)},
     });
     // A light run: up to 65536 chains (or, with a sequence, one chain drawing
     // from the sequence alone) and the emitter image.

@@ -105,6 +105,9 @@ TEST(Resume, BundleWithEverySchemeAndOptionIsBitIdentical) {
         {{"average-direct", "off"}},
         {{"gather", "patch"}},
         {{"gather-every", "3"}, {"eye-direct-every", "2"}, {"eye-samples", "4"}},
+        // Retraces before and after the split, of every layer and several times over.
+        {{"eye-retrace-every", "1"}, {"eye-samples", "4"}},
+        {{"eye-retrace-every", "2"}},
         {{"transfer", "one-way"}, {"seed", "4"}},
         // The final gather from estimate 3: its cache and sums cross the split.
         {{"final-gather-from", "3"}},

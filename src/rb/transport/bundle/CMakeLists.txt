@@ -19,6 +19,7 @@ rb_module(NAME bundle
     bundle_integrator.cpp
   DEPS rb_scene rb_image rb_render TBB::tbb
   TESTS
+    item_buffer_test.cpp
     visibility_map_test.cpp
     engine_test.cpp
     eye_gather_test.cpp

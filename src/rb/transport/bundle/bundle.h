@@ -63,13 +63,20 @@ struct BundleOptions {
     /// patch bias it removes; the weight tends to 1, so the image converges to
     /// the per-point estimate (docs/algorithms.md). 0 = weight 1 throughout.
     float gatherShrink = 1000;
-    /// Item-buffer samples per pixel (jittered, stratified when a square). Their
-    /// jitter is fixed for the whole run, so they are the antialiasing of the
-    /// image: with 4, the light's and the blocks' edges keep the relative L1 of
-    /// the Cornell box at 256² near 5% whatever the iteration count
+    /// Item-buffer samples per pixel (jittered, stratified when a square).
+    /// Where they stay fixed they are the antialiasing of the image: with 4,
+    /// the light's and the blocks' edges keep the relative L1 of the Cornell
+    /// box at 256² near 5% whatever the iteration count
     /// (docs/data/direct_light.csv); 16, one per iteration, cost the same per
-    /// iteration and lower that floor.
+    /// iteration and lower that floor, and eyeRetraceEvery removes it.
     int eyeSamplesPerPixel = 16;
+    /// Every this many estimates, one layer of the item buffer (one sample
+    /// per pixel) is traced again at fresh points of the same sub-pixel cells,
+    /// the layers in turn; 0 keeps the first points for the whole run. With
+    /// 16 fixed points the Cornell box at 256² stopped near 1% relative L1
+    /// (mostly at the edges); retracing brings the points a pixel averages
+    /// up with the iterations (docs/experiments.md).
+    int eyeRetraceEvery = 16;
     /// Final gather (final_gather.h): from estimate `finalGatherFrom` on, in
     /// every k-th estimate, one ray per pixel from its visible point into the
     /// bundles' averaged irradiance, with the shadow emitters' light by a
@@ -165,6 +172,9 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         numberOption<O>("gather-shrink", &O::gatherShrink, 0, 1e9,
                         "line gather: its correction enters with weight N/(N+n0) after N iterations"),
         numberOption<O>("eye-samples", &O::eyeSamplesPerPixel, 1, 256, "item-buffer samples per pixel"),
+        numberOption<O>("eye-retrace-every", &O::eyeRetraceEvery, 0, 1000000,
+                        "one item-buffer sample per pixel traced again at a fresh sub-pixel point every K "
+                        "iterations, in turn (0 = the first points throughout)"),
         choiceOption<O>("final-gather", &O::finalGather,
                         {{"auto", O::FinalGatherMode::Auto}, {"on", O::FinalGatherMode::On},
                          {"off", O::FinalGatherMode::Off}},

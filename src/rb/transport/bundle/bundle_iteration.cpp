@@ -125,6 +125,11 @@ void BundleIteration::step(bool estimateImage) {
     // them at a time (LineVisitor).
     const bool lines = m_options.gather == BundleOptions::Gather::Line && m_engine->ordersLines();
     const bool gathers = estimateImage && lines && m_bundleSum.count % m_options.gatherEvery == 0;
+    if (estimateImage) {
+        auto t0 = Clock::now();
+        if (m_eye.beginEstimate(m_bundleSum.count))
+            m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
+    }
     MapFrame map = nextMapFrame(gathers ? m_mapResolution : m_transferMapResolution);
     TransferJob job{m_geometry, map, m_L, m_scene.environment(), m_options.twoWay};
     std::optional<GatherLines> lineSet;
@@ -235,6 +240,7 @@ void BundleIteration::loadState(StateReader& in) {
     in.values("semi-average.front", m_average.front);
     in.values("semi-average.back", m_average.back);
     in.state("bundle-sum", m_bundleSum);
+    m_eye.restore(m_bundleSum.count);
     in.state("direct-sum", m_directSum);
     in.state("gather-sum", m_gatherSum);
     in.values("indirect-average.front", m_indirect.front);

@@ -41,8 +41,9 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
 
     const double pixels = double(size.width) * double(size.height);
     const double samples = double(options.eyeSamplesPerPixel);
-    m.add("item buffer (" + times(pixels * samples, "samples", sizeof(ItemSample)) + ")",
-          pixels * samples * double(sizeof(ItemSample)));
+    // A sample and its sub-pixel cell (ItemBuffer::strata).
+    constexpr size_t perSample = sizeof(ItemSample) + sizeof(uint8_t);
+    m.add("item buffer (" + times(pixels * samples, "samples", perSample) + ")", pixels * samples * double(perSample));
     const double perPixel = kBytesPerPixel + (finalGather ? 24 : 0);  // the final gather's sums
     m.add("image (" + times(pixels, "pixels", perPixel) + ")", pixels * perPixel);
 

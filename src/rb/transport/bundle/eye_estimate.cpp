@@ -30,14 +30,38 @@ void addPixel(std::vector<double>& sums, size_t p, Rgb v) {
 EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const EyeSampling& sampling,
                            uint64_t seed)
     : m_scene(scene), m_geometry(geometry), m_perPatch(sampling.estimate == BundleOptions::EyeEstimate::PerPatch),
-      m_items(ItemBuffer::build(scene, std::max(1, sampling.samplesPerPixel), seed)) {
+      m_items(ItemBuffer::build(scene, std::max(1, sampling.samplesPerPixel), seed)),
+      m_retraceEvery(sampling.retraceEvery), m_seed(seed) {
     int S = m_items.samplesPerPixel;
     m_samplesPerIteration = sampling.samplesPerIteration <= 0 ? S : std::min(S, sampling.samplesPerIteration);
+    RB_CHECK(m_retraceEvery >= 0);
     if (m_perPatch) buildCornerNeighbours();
 }
 
+// Retrace r (r = 0, 1, ...) runs before estimate (r + 1)·retraceEvery and
+// traces layer r mod S; so a layer's points depend on its last retrace alone.
+bool EyeEstimator::beginEstimate(int64_t round) {
+    if (m_retraceEvery == 0 || round == 0 || round % m_retraceEvery != 0) return false;
+    const int64_t r = round / m_retraceEvery - 1;
+    m_items.retrace(m_scene, int(r % m_items.samplesPerPixel), uint64_t(r), m_seed);
+    m_retraces = r + 1;
+    return true;
+}
+
+void EyeEstimator::restore(int64_t rounds) {
+    const int64_t done = m_retraceEvery == 0 || rounds <= 1 ? 0 : (rounds - 1) / m_retraceEvery;
+    if (done == m_retraces) return;
+    const int S = m_items.samplesPerPixel;
+    if (m_retraces > 0) m_items = ItemBuffer::build(m_scene, S, m_seed);
+    for (int64_t layer = 0; layer < std::min(int64_t(S), done); ++layer) {
+        const int64_t last = layer + S * ((done - 1 - layer) / S);
+        m_items.retrace(m_scene, int(layer), uint64_t(last), m_seed);
+    }
+    m_retraces = done;
+}
+
 size_t EyeEstimator::bytes() const {
-    return m_items.samples.capacity() * sizeof(ItemSample) +
+    return m_items.samples.capacity() * sizeof(ItemSample) + m_items.strata.capacity() +
            (m_patchEye.capacity() + m_cornerEye.capacity()) * sizeof(Rgb) +
            (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t) + m_lineGathers.bytes();
 }

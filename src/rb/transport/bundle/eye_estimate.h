@@ -57,12 +57,25 @@ struct EyeSampling {
     BundleOptions::EyeEstimate estimate = BundleOptions::EyeEstimate::Phong;
     int samplesPerPixel = 16;
     int samplesPerIteration = 1;  ///< 0 = all every iteration
-    static EyeSampling from(const BundleOptions& o) { return {o.eye, o.eyeSamplesPerPixel, o.eyeSamplesPerIteration}; }
+    int retraceEvery = 0;         ///< one layer traced again every this many estimates (0 = never)
+    static EyeSampling from(const BundleOptions& o) {
+        return {o.eye, o.eyeSamplesPerPixel, o.eyeSamplesPerIteration, o.eyeRetraceEvery};
+    }
 };
 
 class EyeEstimator {
 public:
     EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const EyeSampling& sampling, uint64_t seed);
+
+    /// Before estimate `round` (and its gather pass): traces one item-buffer
+    /// layer again where the schedule says so (every retraceEvery estimates,
+    /// the layers in turn). Each sample stays uniform in its sub-pixel cell,
+    /// so every estimate stays unbiased, while the points a pixel averages
+    /// keep growing and its antialiasing converges with the rest
+    /// (docs/algorithms.md). Returns whether it traced.
+    bool beginEstimate(int64_t round);
+    /// The item buffer as it is after `rounds` estimates (a resumed run).
+    void restore(int64_t rounds);
 
     /// Adds this iteration's estimate of every pixel to sums (r, g, b per pixel,
     /// row-major). `round` counts the estimates added before (it picks which
@@ -101,6 +114,9 @@ private:
     bool m_perPatch = false;
     ItemBuffer m_items;
     int m_samplesPerIteration = 1;
+    int m_retraceEvery = 0;
+    uint64_t m_seed;
+    int64_t m_retraces = 0;  ///< retraces the item buffer has had
     PointGathers m_lineGathers;           ///< the gather pass's points, sample j of pixel p at p·k + j
     // Per-patch estimate (EyeEstimate::PerPatch).
     std::vector<Rgb> m_patchEye;          ///< Leye[i]

@@ -153,7 +153,9 @@ TEST(Furnace, FinalGatherMatchesLeOverOneMinusRho) {
     const auto phong = BundleOptions::EyeEstimate::Phong;
     checkFurnace({0.5f, 0.5f, exact, true, phong, 1, bundle, 0.2f, true}, Named::Image);
     checkFurnace({0.5f, 0.5f, exact, true, phong, 1, shadow, 1.0f, true}, Named::Image);
-    checkFurnace({0.8f, 0.2f, exact, true, phong, 1, shadow, 1.0f, true}, Named::Image);
+    // 14 batches: with 10 the case resolved ±5.0003% once the item buffer's
+    // points were traced again, at the power limit itself.
+    checkFurnace({0.8f, 0.2f, exact, true, phong, 1, shadow, 1.0f, true}, Named::Image, 14);
 }
 
 TEST(BundleMaterial, DiffuseShortcutMatchesLambertEval) {

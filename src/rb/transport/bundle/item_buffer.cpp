@@ -12,16 +12,37 @@
 
 namespace rb {
 
+namespace {
+int gridSide(int samplesPerPixel) {
+    const int k = int(std::lround(std::sqrt(double(samplesPerPixel))));
+    return k * k == samplesPerPixel ? k : 1;
+}
+
+/// The sample of pixel (x, y) at offset u of cell c of the k×k grid.
+ItemSample traceSample(const Scene& scene, int x, int y, int k, int c, Vec2 u) {
+    u = {(float(c % k) + u.x) / float(k), (float(c / k) + u.y) / float(k)};
+    Ray ray = scene.camera().generateRay({float(x) + u.x, float(y) + u.y});
+    ItemSample out = {kNoPatch, {0, 0, 1}, -ray.d, {0, 0}, 0.0f};
+    if (std::optional<Hit> hit = scene.rays().intersect(ray)) {
+        out.patch = hit->patch;
+        out.bary = hit->bary;
+        out.normal = scene.patch(hit->patch).shadingNormal(hit->bary);
+        out.cosEye = dot(out.normal, out.toEye);
+    }
+    return out;
+}
+}  // namespace
+
 ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t seed) {
-    RB_CHECK(samplesPerPixel >= 1);
+    RB_CHECK(samplesPerPixel >= 1 && samplesPerPixel <= 256);
     const Camera& camera = scene.camera();
     ItemBuffer buf;
     buf.width = camera.width();
     buf.height = camera.height();
     buf.samplesPerPixel = samplesPerPixel;
     buf.samples.resize(buf.pixels() * size_t(samplesPerPixel));
-    const int strata = int(std::lround(std::sqrt(double(samplesPerPixel))));
-    const bool stratified = strata * strata == samplesPerPixel;
+    buf.strata.resize(buf.samples.size());
+    const int k = gridSide(samplesPerPixel);
     tbb::parallel_for(tbb::blocked_range<int>(0, buf.height, 1), [&](const tbb::blocked_range<int>& r) {
         for (int y = r.begin(); y != r.end(); ++y) {
             Rng rng(seed, streams::itemBufferRow(uint64_t(y)));
@@ -36,23 +57,30 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
                 randomPermutation(stratum, rng);
                 for (int s = 0; s < samplesPerPixel; ++s) {
                     Vec2 u = rng.next2D();
-                    const int c = int(stratum[size_t(s)]);
-                    if (stratified)
-                        u = {(float(c % strata) + u.x) / float(strata), (float(c / strata) + u.y) / float(strata)};
-                    Ray ray = camera.generateRay({float(x) + u.x, float(y) + u.y});
-                    ItemSample& out = buf.samples[size_t(s) * buf.pixels() + pixel];
-                    out = {kNoPatch, {0, 0, 1}, -ray.d, {0, 0}, 0.0f};
-                    if (std::optional<Hit> hit = scene.rays().intersect(ray)) {
-                        out.patch = hit->patch;
-                        out.bary = hit->bary;
-                        out.normal = scene.patch(hit->patch).shadingNormal(hit->bary);
-                        out.cosEye = dot(out.normal, out.toEye);
-                    }
+                    const int c = k > 1 ? int(stratum[size_t(s)]) : 0;
+                    const size_t at = size_t(s) * buf.pixels() + pixel;
+                    buf.samples[at] = traceSample(scene, x, y, k, c, u);
+                    buf.strata[at] = uint8_t(c);
                 }
             }
         }
     }, tbb::simple_partitioner());
     return buf;
+}
+
+void ItemBuffer::retrace(const Scene& scene, int layer, uint64_t retrace, uint64_t seed) {
+    RB_CHECK(layer >= 0 && layer < samplesPerPixel);
+    const int k = gridSide(samplesPerPixel);
+    const size_t first = size_t(layer) * pixels();
+    tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& r) {
+        for (int y = r.begin(); y != r.end(); ++y) {
+            Rng rng(seed, streams::itemBufferRetrace(retrace, uint64_t(y)));
+            for (int x = 0; x < width; ++x) {
+                const size_t at = first + size_t(y) * size_t(width) + size_t(x);
+                samples[at] = traceSample(scene, x, y, k, strata[at], rng.next2D());
+            }
+        }
+    }, tbb::simple_partitioner());
 }
 
 }  // namespace rb
