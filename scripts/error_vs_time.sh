@@ -20,14 +20,15 @@ declare -A configs=(
   ["bundle (default)"]=""
   ["bundle --final-gather on"]="--final-gather on"
   ["bundle --final-gather on --final-gather-from 0"]="--final-gather on --final-gather-from 0 --final-gather-shrink 100"
-  ["bundle (one 408² map; patch shadow rays every iteration)"]="--transfer-map-resolution 408 --patch-direct-every 1"
-  ["bundle (defaults before issue 11)"]="--gather patch --sequence pcg --average-direct off --eye-direct-every 1 --split-contacts off --max-edge-fraction 0 --final-gather off"
+  ["bundle (fixed item buffer: --eye-retrace-every 0)"]="--eye-retrace-every 0"
+  ["bundle (one 408² map; patch shadow rays every iteration)"]="--transfer-map-resolution 408 --patch-direct-every 1 --eye-retrace-every 0"
+  ["bundle (defaults before issue 11)"]="--gather patch --sequence pcg --average-direct off --eye-direct-every 1 --split-contacts off --max-edge-fraction 0 --final-gather off --eye-retrace-every 0"
   ["bundle pure (--direct bundle)"]="--direct bundle"
   ["path tracer"]="--method path"
 )
 # RB_LABELS: a |-separated subset of the labels above (default: all). Labels
 # hold no comma: they are a CSV field.
-IFS='|' read -r -a labels <<< "${RB_LABELS:-bundle (default)|bundle (one 408² map; patch shadow rays every iteration)|bundle --final-gather on|bundle --final-gather on --final-gather-from 0|bundle (defaults before issue 11)|bundle pure (--direct bundle)|path tracer}"
+IFS='|' read -r -a labels <<< "${RB_LABELS:-bundle (default)|bundle (fixed item buffer: --eye-retrace-every 0)|bundle (defaults before issue 11)|bundle pure (--direct bundle)|path tracer}"
 echo "method,time_budget_s,wall_s,rel_l1" > "$tmp/out.csv"
 for label in "${labels[@]}"; do
   for t in "${times[@]}"; do
@@ -42,5 +43,5 @@ for label in "${labels[@]}"; do
 done
 cp "$tmp/out.csv" "$prefix.csv"
 "$bin" plot "$prefix.csv" --x wall_s --y rel_l1 --group method \
-  --title "Cornell box 256², relative L1 against a 16k-spp path-traced reference" -o "$prefix.svg"
+  --title "Cornell box 256², relative L1 against a 32k-spp path-traced reference" -o "$prefix.svg"
 echo "wrote $prefix.csv and $prefix.svg"
