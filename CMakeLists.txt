@@ -20,6 +20,11 @@ option(RB_FUZZ "Build the libFuzzer programs of the scene readers (clang only; f
 if(RB_FUZZ)
   set(RB_SANITIZE ON CACHE BOOL "" FORCE)
 endif()
+# CI turns this on (scripts/test.sh): a build from scratch parses each
+# library's headers once per batch instead of once per file. Off by default,
+# since a one-file change then recompiles its whole batch. Test programs are
+# always compiled file by file (their file-local helpers share names).
+option(RB_UNITY_BUILD "Compile the libraries and the CLI in batches (CMake unity build)" OFF)
 option(RB_MPI "Run the chains of a render as MPI ranks under mpirun (Open MPI; docs/cluster.md)" ON)
 
 # Warnings apply to our targets only, through this interface library.

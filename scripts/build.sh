@@ -9,6 +9,7 @@
 #                      slow and MPI test programs: they run in the optimized build.
 #                      clang compiles this configuration about 1.8x faster than GCC.
 # Extra arguments are passed to `cmake --build` (for example --target raybundle).
+# Environment: RB_UNITY_BUILD=ON|OFF sets the CMake option of that name.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 config="${1:-release}"
@@ -20,6 +21,9 @@ case "$config" in
                   -DRB_BUILD_PYTHON=OFF -DCMAKE_CXX_COMPILER=clang++-15 "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1") ;;
   *) echo "build.sh: unknown configuration '$config' (release, asan)" >&2; exit 2 ;;
 esac
+# RB_UNITY_BUILD=ON in the environment: the libraries and the CLI compile in
+# batches, faster from scratch, slower after a one-file change (CI sets it).
+if [ -n "${RB_UNITY_BUILD:-}" ]; then flags+=(-DRB_UNITY_BUILD="$RB_UNITY_BUILD"); fi
 # Debian's interpreter, which has python3-numpy and python3-pytest, over any
 # other python3 earlier on PATH (pyenv, a virtualenv without them).
 if [ -x /usr/bin/python3 ]; then flags+=(-DPython_EXECUTABLE=/usr/bin/python3); fi

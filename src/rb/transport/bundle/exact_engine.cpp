@@ -43,10 +43,6 @@ namespace rb {
 
 namespace {
 
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 bool hitBefore(const LineHit& a, const LineHit& b) {
     return a.depth < b.depth || (a.depth == b.depth && a.patch < b.patch);
 }

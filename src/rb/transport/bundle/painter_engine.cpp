@@ -20,10 +20,6 @@ namespace rb {
 
 namespace {
 
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 class PainterEngine final : public VisibilityEngine {
 public:
     void transfer(const TransferJob& job, PatchIncoming& incoming, PhaseTimes& times) override {

@@ -19,6 +19,7 @@
 #include "rb/transport/bundle/patch_state.h"
 #include "rb/transport/bundle/visibility_map.h"
 
+#include <chrono>
 #include <memory>
 #include <span>
 #include <string>
@@ -72,6 +73,11 @@ public:
 /// taken at once up to a depth complexity near 3 (the Cornell box: 3), in one
 /// stretch up to 7: ordinary scenes need no second stretch.
 inline constexpr size_t kDefaultMapBytes = size_t(256) << 20;
+
+/// Seconds from t0 to now: the engines' phase timers (PhaseTimes).
+inline double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 class VisibilityEngine {
 public:
