@@ -127,8 +127,8 @@ void BundleIteration::step(bool estimateImage) {
     const bool gathers = estimateImage && lines && m_bundleSum.count % m_options.gatherEvery == 0;
     if (estimateImage) {
         auto t0 = Clock::now();
-        if (m_eye.beginEstimate(m_bundleSum.count))
-            m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
+        m_eye.beginEstimate(m_bundleSum.count);
+        m_times.image += secondsSince(t0);
     }
     MapFrame map = nextMapFrame(gathers ? m_mapResolution : m_transferMapResolution);
     TransferJob job{m_geometry, map, m_L, m_scene.environment(), m_options.twoWay};
@@ -141,7 +141,7 @@ void BundleIteration::step(bool estimateImage) {
         gather = {&*lineSet, &m_gatherSum.sums, m_gatherSum.count};
         auto t0 = Clock::now();
         job.lineVisitor = m_eye.beginLineGather(gather);
-        m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
+        m_times.image += secondsSince(t0);
     }
     m_engine->transfer(job, m_I, m_times);
     if (job.lineVisitor) m_times.image += m_eye.lineGatherSeconds();
@@ -167,7 +167,7 @@ void BundleIteration::step(bool estimateImage) {
         if (final.gather) ++m_finalSum.count;
         ++m_bundleSum.count;
         if (direct.light) ++m_directSum.count;
-        m_times.image += std::chrono::duration<double>(Clock::now() - t0).count();
+        m_times.image += secondsSince(t0);
     }
 
     // 3. Next direction, a fresh direct-light estimate toward it, then reflect into it.
@@ -178,7 +178,7 @@ void BundleIteration::step(bool estimateImage) {
         auto t2 = Clock::now();
         const bool sampleAveraged = (m_iterations + 1) % (int64_t(D) * m_options.patchDirectEvery) == 0;
         m_direct->patchDirect(next, m_iterations + 1, m_D, directAverage(), sampleAveraged);
-        m_times.direct += std::chrono::duration<double>(Clock::now() - t2).count();
+        m_times.direct += secondsSince(t2);
     }
     auto t1 = Clock::now();
     const PatchRadiance* direct = m_direct ? &m_D : nullptr;
@@ -190,7 +190,7 @@ void BundleIteration::step(bool estimateImage) {
         reflect(m_geometry, m_I, m_d, next, m_weight, m_options.twoWay, m_L, direct, withSource);
     }
     m_d = next;
-    m_times.reflection += std::chrono::duration<double>(Clock::now() - t1).count();
+    m_times.reflection += secondsSince(t1);
     ++m_iterations;
 }
 

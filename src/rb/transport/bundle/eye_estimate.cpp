@@ -40,12 +40,11 @@ EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, co
 
 // Retrace r (r = 0, 1, ...) runs before estimate (r + 1)·retraceEvery and
 // traces layer r mod S; so a layer's points depend on its last retrace alone.
-bool EyeEstimator::beginEstimate(int64_t round) {
-    if (m_retraceEvery == 0 || round == 0 || round % m_retraceEvery != 0) return false;
+void EyeEstimator::beginEstimate(int64_t round) {
+    if (m_retraceEvery == 0 || round == 0 || round % m_retraceEvery != 0) return;
     const int64_t r = round / m_retraceEvery - 1;
     m_items.retrace(m_scene, int(r % m_items.samplesPerPixel), uint64_t(r), m_seed);
     m_retraces = r + 1;
-    return true;
 }
 
 void EyeEstimator::restore(int64_t rounds) {

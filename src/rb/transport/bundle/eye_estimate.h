@@ -72,8 +72,8 @@ public:
     /// the layers in turn). Each sample stays uniform in its sub-pixel cell,
     /// so every estimate stays unbiased, while the points a pixel averages
     /// keep growing and its antialiasing converges with the rest
-    /// (docs/algorithms.md). Returns whether it traced.
-    bool beginEstimate(int64_t round);
+    /// (docs/algorithms.md).
+    void beginEstimate(int64_t round);
     /// The item buffer as it is after `rounds` estimates (a resumed run).
     void restore(int64_t rounds);
 

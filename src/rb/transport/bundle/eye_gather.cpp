@@ -217,7 +217,7 @@ void PointGathers::visit(const LineIndex& lines, size_t begin, size_t end) {
             }
         });
     }
-    m_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    m_seconds += secondsSince(t0);
 }
 
 float gatherRadius(float radius0, int64_t n) {
