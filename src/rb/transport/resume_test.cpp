@@ -104,7 +104,9 @@ TEST(Resume, BundleWithEverySchemeAndOptionIsBitIdentical) {
         {{"direct", "bundle"}},
         {{"average-direct", "off"}},
         {{"gather", "patch"}},
-        {{"gather-every", "3"}, {"eye-direct-every", "2"}, {"eye-samples", "4"}},
+        {{"gather-from", "0"}, {"gather-every", "3"}, {"eye-direct-every", "2"}, {"eye-samples", "4"}},
+        // The gather's first pass after the split.
+        {{"gather-from", "7"}, {"gather-every", "2"}},
         // Retraces before and after the split, of every layer and several times over.
         {{"eye-retrace-every", "1"}, {"eye-samples", "4"}},
         {{"eye-retrace-every", "2"}},

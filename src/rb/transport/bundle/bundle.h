@@ -58,8 +58,14 @@ struct BundleOptions {
     /// its own (EyeGatherPass). 0 = defaultGatherEvery(): by its cost, which
     /// grows with the pixels, against the iteration's, which grows with the map.
     int gatherEvery = 0;
-    /// The image adds the correction's average with weight N/(N + n0) after N
-    /// estimates: early on, the correction's noise would cost more than the
+    /// The gather's passes start at the gatherFrom-th estimate. Before it the
+    /// correction would enter with a small weight (gatherShrink) while a pass
+    /// costs about a sixth of the time (the Cornell box at 256²: 0.8 of
+    /// 3.9 ms per iteration); starting later leaves the correction unbiased,
+    /// because every pass estimates the same difference (docs/experiments.md).
+    int gatherFrom = 1000;
+    /// The image adds the correction's average with weight N/(N + n0), N the
+    /// estimates since gatherFrom: early on, the correction's noise would cost more than the
     /// patch bias it removes; the weight tends to 1, so the image converges to
     /// the per-point estimate (docs/algorithms.md). 0 = weight 1 throughout.
     float gatherShrink = 1000;
@@ -169,8 +175,10 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
         numberOption<O>("gather-every", &O::gatherEvery, 0, 1000000,
                         "line gather: at the visible points in every K-th iteration only (0: K from the image and "
                         "map sizes, 8 for the Cornell box at 256²)"),
+        numberOption<O>("gather-from", &O::gatherFrom, 0, 1000000000,
+                        "line gather: from the N-th estimated iteration on"),
         numberOption<O>("gather-shrink", &O::gatherShrink, 0, 1e9,
-                        "line gather: its correction enters with weight N/(N+n0) after N iterations"),
+                        "line gather: its correction enters with weight N/(N+n0) N iterations after gather-from"),
         numberOption<O>("eye-samples", &O::eyeSamplesPerPixel, 1, 256, "item-buffer samples per pixel"),
         numberOption<O>("eye-retrace-every", &O::eyeRetraceEvery, 0, 1000000,
                         "one item-buffer sample per pixel traced again at a fresh sub-pixel point every K "

@@ -9,6 +9,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -87,6 +88,8 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     }
     if (options.gatherEvery < 0)
         throw ParameterError("gather-every", "must be >= 0, got " + std::to_string(options.gatherEvery));
+    if (options.gatherFrom < 0)
+        throw ParameterError("gather-from", "must be >= 0, got " + std::to_string(options.gatherFrom));
     if (m_options.gatherEvery == 0) m_options.gatherEvery = defaultGatherEvery(pixels, m_mapResolution);
     if (options.eyeDirectEvery < 1)
         throw ParameterError("eye-direct-every", "must be >= 1, got " + std::to_string(options.eyeDirectEvery));
@@ -124,7 +127,8 @@ void BundleIteration::step(bool estimateImage) {
     // reads the lines during the transfer, which may keep only a stretch of
     // them at a time (LineVisitor).
     const bool lines = m_options.gather == BundleOptions::Gather::Line && m_engine->ordersLines();
-    const bool gathers = estimateImage && lines && m_bundleSum.count % m_options.gatherEvery == 0;
+    const int64_t sinceGather = m_bundleSum.count - m_options.gatherFrom;
+    const bool gathers = estimateImage && lines && sinceGather >= 0 && sinceGather % m_options.gatherEvery == 0;
     if (estimateImage) {
         auto t0 = Clock::now();
         m_eye.beginEstimate(m_bundleSum.count);
@@ -258,8 +262,10 @@ void BundleIteration::loadState(StateReader& in) {
 Film BundleIteration::image() const {
     const int64_t n = m_bundleSum.count;
     if (n == 0) return Film(m_eye.width(), m_eye.height());
-    // The correction enters with weight N/(N + n0) (BundleOptions::gatherShrink).
+    // The correction enters with weight N/(N + n0), N estimates after its
+    // first pass (BundleOptions::gatherFrom, gatherShrink).
     const double n0 = double(m_options.gatherShrink);
+    const double sinceGather = double(std::max<int64_t>(0, n - m_options.gatherFrom));
     const auto average = [](const ImageSum& s, double weight) { return s.count > 0 ? weight / double(s.count) : 0.0; };
     // The final gather enters with weight α = F/(F + n0) after F passes, the
     // bundle estimate (with its correction) with 1 - α (BundleOptions::finalGatherShrink).
@@ -268,7 +274,7 @@ Film BundleIteration::image() const {
     return weightedImage(m_eye.width(), m_eye.height(),
                          {{&m_bundleSum, (1.0 - alpha) / double(n)},
                           {&m_directSum, average(m_directSum, 1.0)},
-                          {&m_gatherSum, average(m_gatherSum, (1.0 - alpha) * double(n) / (double(n) + n0))},
+                          {&m_gatherSum, average(m_gatherSum, sinceGather > 0 ? (1.0 - alpha) * sinceGather / (sinceGather + n0) : 0.0)},
                           {&m_finalSum, average(m_finalSum, alpha)}});
 }
 

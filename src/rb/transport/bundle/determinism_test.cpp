@@ -68,6 +68,7 @@ TEST(Determinism, TheMapsScratchBudgetDoesNotChangeABit) {
         BundleOptions o;
         o.gatherRadius = radius;
         o.gatherEvery = 1;
+        o.gatherFrom = 0;
         o.gatherShrink = 0;  // the correction at full weight, so that a change shows
         const Film once = render(*scene, o, 5, 2, 8);
         o.mapMemory = 0.01f;

@@ -139,6 +139,7 @@ TEST(IndirectSlow, EveryBlockMatchesThePathTracerWhereAllVisibleLightIsIndirect)
     // default's weight N/(N + gatherShrink) keeps a share of the patch
     // average for the first thousands of estimates.
     BundleOptions options;
+    options.gatherFrom = 0;
     options.gatherShrink = 0;
     options.finalGather = BundleOptions::FinalGatherMode::Off;
     // 48 chains: with 16 the per-point gather's noise let the lit 16² blocks
