@@ -74,6 +74,7 @@ void BM_DefaultCornell256(benchmark::State& state) {
     RenderSettings settings;
     BundleOptions options;
     options.gather = state.range(0) == 0 ? BundleOptions::Gather::Line : BundleOptions::Gather::Patch;
+    options.gatherFrom = 0;  // the gather's passes as they run after the default's 1000th estimate
     options.eyeDirectEvery = int(state.range(1));
     options.finalGather = state.range(2) == 1 ? BundleOptions::FinalGatherMode::On : BundleOptions::FinalGatherMode::Off;
     options.finalGatherFrom = 0;

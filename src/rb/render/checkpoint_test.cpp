@@ -130,10 +130,10 @@ TEST(Checkpoint, EveryTruncationAndEveryDamagedByteIsOneNamedInputError) {
     EXPECT_EQ(inputErrorMessage(openAndRestore),
               bad + ": error: checkpoint is damaged: its checksum does not match its contents");
     std::vector<uint8_t> later = bytes;
-    later[8] = 2;
+    later[8] = 3;
     writeBytes(bad, later);
     EXPECT_EQ(inputErrorMessage(openAndRestore),
-              bad + ": error: checkpoint format version 2; this raybundle reads version 1");
+              bad + ": error: checkpoint format version 3; this raybundle reads version 2");
 }
 
 TEST(Checkpoint, AFileThatIsNoCheckpointIsNamed) {

@@ -20,6 +20,7 @@ rb_module(NAME bundle
   DEPS rb_scene rb_image rb_render TBB::tbb
   TESTS
     item_buffer_test.cpp
+    eye_estimate_test.cpp
     visibility_map_test.cpp
     engine_test.cpp
     eye_gather_test.cpp

@@ -131,7 +131,7 @@ void BundleIteration::step(bool estimateImage) {
     const bool gathers = estimateImage && lines && sinceGather >= 0 && sinceGather % m_options.gatherEvery == 0;
     if (estimateImage) {
         auto t0 = Clock::now();
-        m_eye.beginEstimate(m_bundleSum.count);
+        m_eye.beginEstimate(m_bundleSum.count, m_bundleSum.sums);
         m_times.image += secondsSince(t0);
     }
     MapFrame map = nextMapFrame(gathers ? m_mapResolution : m_transferMapResolution);
@@ -224,6 +224,7 @@ void BundleIteration::saveState(StateWriter& out) const {
     out.state("final-sum", m_finalSum);
     out.state("directions", *m_directions);
     out.state("raster", m_rasterRng);
+    out.state("eye", m_eye);
 }
 
 void BundleIteration::loadState(StateReader& in) {
@@ -257,6 +258,13 @@ void BundleIteration::loadState(StateReader& in) {
     in.state("final-sum", m_finalSum);
     in.state("directions", *m_directions);
     in.state("raster", m_rasterRng);
+    in.state("eye", m_eye);
+}
+
+ImageSum BundleIteration::bundleSum() const {
+    ImageSum sum = m_bundleSum;
+    m_eye.addPending(sum.sums);
+    return sum;
 }
 
 Film BundleIteration::image() const {
@@ -271,15 +279,17 @@ Film BundleIteration::image() const {
     // bundle estimate (with its correction) with 1 - α (BundleOptions::finalGatherShrink).
     const double F = double(m_finalSum.count);
     const double alpha = F > 0 ? F / (F + double(m_options.finalGatherShrink)) : 0.0;
+    const ImageSum bundle = bundleSum();
     return weightedImage(m_eye.width(), m_eye.height(),
-                         {{&m_bundleSum, (1.0 - alpha) / double(n)},
+                         {{&bundle, (1.0 - alpha) / double(n)},
                           {&m_directSum, average(m_directSum, 1.0)},
                           {&m_gatherSum, average(m_gatherSum, sinceGather > 0 ? (1.0 - alpha) * sinceGather / (sinceGather + n0) : 0.0)},
                           {&m_finalSum, average(m_finalSum, alpha)}});
 }
 
 std::vector<const ImageSum*> BundleIteration::imageSums() const {
-    std::vector<const ImageSum*> parts{&m_bundleSum};
+    m_bundleView = bundleSum();  // the pointer outlives this call
+    std::vector<const ImageSum*> parts{&m_bundleView};
     if (!m_directSum.empty()) parts.push_back(&m_directSum);
     if (!m_gatherSum.empty()) parts.push_back(&m_gatherSum);
     if (!m_finalSum.empty()) parts.push_back(&m_finalSum);

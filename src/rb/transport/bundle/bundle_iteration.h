@@ -117,6 +117,9 @@ private:
     PatchRadiance m_L;
     PatchIncoming m_I;
     ImageSum m_bundleSum;  ///< the bundle estimate (with emission) of every pixel; count = estimates
+    /// m_bundleSum with the eye's deferred samples' share that it does not hold yet.
+    ImageSum bundleSum() const;
+    mutable ImageSum m_bundleView;  ///< imageSums()' copy of bundleSum()
     ImageSum m_directSum;  ///< the eye's shadow-ray direct light, its own count
     ImageSum m_gatherSum;  ///< the per-point gather's corrections, their own count
     ImageSum m_finalSum;   ///< the final gather's estimates, their own count

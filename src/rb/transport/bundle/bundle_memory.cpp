@@ -37,12 +37,15 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     // The final gather's IndirectAverage (counted for Auto too: a bound).
     const bool finalGather = options.finalGather != BundleOptions::FinalGatherMode::Off;
     if (finalGather) perPatch += 24;
+    // The eye's deferred sums, its side and its place in the list (EyeEstimator; a bound).
+    if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 24 + 1 + 4;
     m.add("patch state (" + times(patches, "patches", perPatch) + ")", patches * perPatch);
 
     const double pixels = double(size.width) * double(size.height);
     const double samples = double(options.eyeSamplesPerPixel);
-    // A sample and its sub-pixel cell (ItemBuffer::strata).
-    constexpr size_t perSample = sizeof(ItemSample) + sizeof(uint8_t);
+    // A sample, its sub-pixel cell (ItemBuffer::strata) and its deferred slot
+    // (EyeEstimator; a bound).
+    constexpr size_t perSample = sizeof(ItemSample) + sizeof(uint8_t) + sizeof(uint32_t);
     m.add("item buffer (" + times(pixels * samples, "samples", perSample) + ")", pixels * samples * double(perSample));
     const double perPixel = kBytesPerPixel + (finalGather ? 24 : 0);  // the final gather's sums
     m.add("image (" + times(pixels, "pixels", perPixel) + ")", pixels * perPixel);

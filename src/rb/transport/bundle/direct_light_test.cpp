@@ -53,6 +53,7 @@ void checkEyeDirect(const std::string& sceneName) {
         std::vector<double> sums(3 * pixels, 0.0);
         for (int r = 0; r < kRounds; ++r)
             eye.accumulate(none, {0, 0, 1}, kTwoPi, true, r, sums, EyeDirectPass{&direct, r});
+        eye.addPending(sums);  // the emitters' and walls' Le of the deferred samples
         Film f(kRes, kRes);
         for (size_t p = 0; p < pixels; ++p)
             for (int c = 0; c < 3; ++c) f[p][c] = float(sums[3 * p + c] / kRounds);

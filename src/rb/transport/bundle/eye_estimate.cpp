@@ -1,6 +1,7 @@
 #include "rb/transport/bundle/eye_estimate.h"
 
 #include "rb/core/check.h"
+#include "rb/core/state_archive.h"
 #include "rb/transport/bundle/visibility_engine.h"
 #include "rb/sampling/streams.h"
 
@@ -30,20 +31,136 @@ void addPixel(std::vector<double>& sums, size_t p, Rgb v) {
 EyeEstimator::EyeEstimator(const Scene& scene, const PatchGeometry& geometry, const EyeSampling& sampling,
                            uint64_t seed)
     : m_scene(scene), m_geometry(geometry), m_perPatch(sampling.estimate == BundleOptions::EyeEstimate::PerPatch),
-      m_items(ItemBuffer::build(scene, std::max(1, sampling.samplesPerPixel), seed)),
+      m_mayDefer(sampling.defer), m_items(ItemBuffer::build(scene, std::max(1, sampling.samplesPerPixel), seed)),
       m_retraceEvery(sampling.retraceEvery), m_seed(seed) {
     int S = m_items.samplesPerPixel;
     m_samplesPerIteration = sampling.samplesPerIteration <= 0 ? S : std::min(S, sampling.samplesPerIteration);
     RB_CHECK(m_retraceEvery >= 0);
     if (m_perPatch) buildCornerNeighbours();
+    findDeferrable();
 }
+
+namespace {
+// EyeEstimator::m_patchSide codes: a deferrable patch, the eye on the positive
+// side of its normal, the eye in front of its geometric normal (emission).
+constexpr int8_t kDeferrable = 1, kPositiveSide = 2, kFront = 4;
+}  // namespace
+
+// A flat diffuse patch's Phong estimate is the same at all its points: f is
+// constant, the shading normal is, and so the side of ±d the eye reads (a
+// pinhole sees a plane from one side). Per patch, that is one evaluation per
+// estimate however many pixels see it.
+void EyeEstimator::findDeferrable() {
+    if (m_perPatch || !m_mayDefer) return;
+    const size_t n = m_geometry.size();
+    const Vec3 eye = m_scene.camera().position();
+    std::vector<int8_t> side(n, 0);
+    std::vector<uint32_t> deferrable;
+    for (size_t i = 0; i < n; ++i) {
+        const Patch& p = m_geometry.patches[i];
+        if (!m_geometry.materials[m_geometry.material[i]].diffuse || !(p.n[0] == p.n[1] && p.n[1] == p.n[2]))
+            continue;
+        const float normalSide = dot(p.n[0], eye - p.centroid());
+        if (normalSide == 0) continue;
+        side[i] = int8_t(kDeferrable | (normalSide > 0 ? kPositiveSide : 0) |
+                         (dot(p.ng, eye - p.centroid()) > 0 ? kFront : 0));
+        deferrable.push_back(uint32_t(i));
+    }
+    // It pays where the patches are fewer than the samples an estimate reads per pixel.
+    if (deferrable.empty() || deferrable.size() > m_items.pixels() * size_t(m_samplesPerIteration)) return;
+    m_defer = true;
+    m_patchSide = std::move(side);
+    m_deferrable = std::move(deferrable);
+    m_slot.assign(m_items.samples.size(), kNotDeferred);
+    m_pending.assign(3 * (n + 1), 0.0);
+    m_perPixel.assign(size_t(m_items.samplesPerPixel), {});
+    for (int layer = 0; layer < m_items.samplesPerPixel; ++layer) classify(layer);
+}
+
+// A sample is deferred where its own sides agree with its patch's (at a
+// grazing view, rounding may tell them apart): then its Phong estimate is the
+// patch's, up to the sign of dot(n, d) within rounding of 0, where I ≈ 0.
+void EyeEstimator::classify(int layer) {
+    const size_t pixels = m_items.pixels(), first = size_t(layer) * pixels;
+    std::vector<uint32_t>& perPixel = m_perPixel[size_t(layer)];
+    perPixel.clear();
+    for (size_t p = 0; p < pixels; ++p) {
+        const ItemSample& s = m_items.samples[first + p];
+        uint32_t slot = kNotDeferred;
+        if (s.patch == kNoPatch) {
+            slot = 0;
+        } else if (const int8_t code = m_patchSide[s.patch]; code & kDeferrable) {
+            const bool emits = !m_geometry.materials[m_geometry.material[s.patch]].emission.isBlack();
+            const bool side = s.cosEye != 0 && (s.cosEye > 0) == ((code & kPositiveSide) != 0);
+            const bool front = !emits || (dot(s.toEye, m_geometry.frames[s.patch].n) > 0) == ((code & kFront) != 0);
+            if (side && front) slot = s.patch + 1;
+        }
+        m_slot[first + p] = slot;
+        if (slot == kNotDeferred) perPixel.push_back(uint32_t(p));
+    }
+}
+
+void EyeEstimator::accumulateDeferred(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, m_deferrable.size(), kPatchChunk),
+                      [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t k = r.begin(); k != r.end(); ++k) {
+            const uint32_t i = m_deferrable[k];
+            const int8_t code = m_patchSide[i];
+            const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
+            // As phong() with the patch's normal and side.
+            Rgb P;
+            if ((code & kFront) && !m.emission.isBlack()) P = m.emission;
+            const float cosD = dot(m_geometry.patches[i].n[0], d) * ((code & kPositiveSide) ? 1.0f : -1.0f);
+            if (cosD < 0) P += (weight * m.diffuseF) * incoming.minus[i];
+            if (twoWay && cosD > 0) P += (weight * m.diffuseF) * incoming.plus[i];
+            double* q = &m_pending[3 * (size_t(i) + 1)];
+            q[0] += double(P.r);
+            q[1] += double(P.g);
+            q[2] += double(P.b);
+        }
+    }, tbb::simple_partitioner());
+    const Rgb env = m_scene.environment();
+    m_pending[0] += double(env.r);
+    m_pending[1] += double(env.g);
+    m_pending[2] += double(env.b);
+}
+
+void EyeEstimator::addPending(std::vector<double>& sums) const {
+    if (!m_defer) return;
+    const size_t pixels = m_items.pixels(), S = size_t(m_items.samplesPerPixel);
+    RB_CHECK(sums.size() == 3 * pixels);
+    const double invS = 1.0 / double(S);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t p = r.begin(); p != r.end(); ++p) {
+            double acc[3] = {0, 0, 0};
+            for (size_t layer = 0; layer < S; ++layer) {
+                const uint32_t slot = m_slot[layer * pixels + p];
+                if (slot == kNotDeferred) continue;
+                for (int c = 0; c < 3; ++c) acc[c] += m_pending[3 * size_t(slot) + size_t(c)];
+            }
+            for (int c = 0; c < 3; ++c) sums[3 * p + size_t(c)] += acc[c] * invS;
+        }
+    }, tbb::simple_partitioner());
+}
+
+void EyeEstimator::flush(std::vector<double>& sums) {
+    addPending(sums);
+    std::fill(m_pending.begin(), m_pending.end(), 0.0);
+}
+
+void EyeEstimator::saveState(StateWriter& out) const { out.values("pending", m_pending); }
+
+void EyeEstimator::loadState(StateReader& in) { in.values("pending", m_pending); }
 
 // Retrace r (r = 0, 1, ...) runs before estimate (r + 1)·retraceEvery and
 // traces layer r mod S; so a layer's points depend on its last retrace alone.
-void EyeEstimator::beginEstimate(int64_t round) {
+void EyeEstimator::beginEstimate(int64_t round, std::vector<double>& sums) {
     if (m_retraceEvery == 0 || round == 0 || round % m_retraceEvery != 0) return;
     const int64_t r = round / m_retraceEvery - 1;
-    m_items.retrace(m_scene, int(r % m_items.samplesPerPixel), uint64_t(r), m_seed);
+    const int layer = int(r % m_items.samplesPerPixel);
+    if (m_defer) flush(sums);  // the samples it replaces have their share
+    m_items.retrace(m_scene, layer, uint64_t(r), m_seed);
+    if (m_defer) classify(layer);
     m_retraces = r + 1;
 }
 
@@ -56,11 +173,17 @@ void EyeEstimator::restore(int64_t rounds) {
         const int64_t last = layer + S * ((done - 1 - layer) / S);
         m_items.retrace(m_scene, int(layer), uint64_t(last), m_seed);
     }
+    if (m_defer)
+        for (int layer = 0; layer < S; ++layer) classify(layer);
     m_retraces = done;
 }
 
 size_t EyeEstimator::bytes() const {
-    return m_items.samples.capacity() * sizeof(ItemSample) + m_items.strata.capacity() +
+    size_t perPixel = 0;
+    for (const auto& l : m_perPixel) perPixel += l.capacity();
+    return m_items.samples.capacity() * sizeof(ItemSample) + m_items.strata.capacity() + m_patchSide.capacity() +
+           (m_deferrable.capacity() + m_slot.capacity() + perPixel) * sizeof(uint32_t) +
+           m_pending.capacity() * sizeof(double) +
            (m_patchEye.capacity() + m_cornerEye.capacity()) * sizeof(Rgb) +
            (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t) + m_lineGathers.bytes();
 }
@@ -181,6 +304,7 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                               const EyeFinalGatherPass& final) {
     const bool perPatch = m_perPatch;
     if (perPatch) computePatchEye(incoming, d, weight, twoWay);
+    if (m_defer) accumulateDeferred(incoming, d, weight, twoWay);
     const int W = m_items.width, H = m_items.height, S = m_items.samplesPerPixel;
     const int k = m_samplesPerIteration;
     const int first = int((round * int64_t(k)) % S);
@@ -206,6 +330,23 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
         const int i = (firstSample + j) % S;
         return SampleVisit{i, uint64_t(i) * m_items.pixels() + pixel, (pass * int64_t(k) + j) / S};
     };
+    if (m_defer && !light && !lines && !finalGather) {
+        // Only the samples that are not deferred, from their lists.
+        for (int j = 0; j < k; ++j) {
+            const int layer = (first + j) % S;
+            const std::vector<uint32_t>& perPixel = m_perPixel[size_t(layer)];
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, perPixel.size(), 1024),
+                              [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t q = r.begin(); q != r.end(); ++q) {
+                    const size_t p = perPixel[q];
+                    const ItemSample& s = m_items.at(layer, p);
+                    addPixel(sums, p, invK * phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight,
+                                                   twoWay));
+                }
+            }, tbb::simple_partitioner());
+        }
+        return;
+    }
     tbb::parallel_for(tbb::blocked_range<int>(0, (H + kRowsPerTask - 1) / kRowsPerTask, 1),
                       [&](const tbb::blocked_range<int>& r) {
         for (int task = r.begin(); task != r.end(); ++task) {
@@ -225,7 +366,9 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                 }
                 Rgb P, C;
                 for (int j = 0; j < k; ++j) {
-                    const ItemSample& s = m_items.at((first + j) % S, p);
+                    const int layer = (first + j) % S;
+                    if (m_defer && m_slot[size_t(layer) * m_items.pixels() + p] != kNotDeferred) continue;
+                    const ItemSample& s = m_items.at(layer, p);
                     if (s.patch == kNoPatch) {
                         P += m_scene.environment();
                     } else if (!perPatch) {

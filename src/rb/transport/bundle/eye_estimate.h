@@ -6,6 +6,7 @@
 // With Direct::Shadow (direct_light.h) the transfer carries no light of the
 // shadow emitters' Le, and P also gets (T Le_S)(x) from shadow rays.
 
+#include "rb/core/state_archive.h"
 #include "rb/transport/bundle/bundle.h"
 #include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/eye_gather.h"
@@ -13,6 +14,7 @@
 #include "rb/transport/bundle/item_buffer.h"
 #include "rb/transport/bundle/patch_state.h"
 
+#include <cstdint>
 #include <vector>
 
 namespace rb {
@@ -58,8 +60,9 @@ struct EyeSampling {
     int samplesPerPixel = 16;
     int samplesPerIteration = 1;  ///< 0 = all every iteration
     int retraceEvery = 0;         ///< one layer traced again every this many estimates (0 = never)
+    bool defer = true;            ///< false: every sample per pixel (the tests compare the two)
     static EyeSampling from(const BundleOptions& o) {
-        return {o.eye, o.eyeSamplesPerPixel, o.eyeSamplesPerIteration, o.eyeRetraceEvery};
+        return {o.eye, o.eyeSamplesPerPixel, o.eyeSamplesPerIteration, o.eyeRetraceEvery, true};
     }
 };
 
@@ -73,14 +76,29 @@ public:
     /// so every estimate stays unbiased, while the points a pixel averages
     /// keep growing and its antialiasing converges with the rest
     /// (docs/algorithms.md).
-    void beginEstimate(int64_t round);
+    /// A retrace first credits the pending sums of the samples it replaces
+    /// to `sums` (the estimate's own; see accumulate()).
+    void beginEstimate(int64_t round, std::vector<double>& sums);
     /// The item buffer as it is after `rounds` estimates (a resumed run).
     void restore(int64_t rounds);
+
+    /// The deferred samples' share not yet in the estimate's sums: adds it to
+    /// `sums` (a copy of them; the estimate's own sums change only on
+    /// accumulate()'s and beginEstimate()'s schedule, so that reading the
+    /// image never changes the bits of a later one).
+    void addPending(std::vector<double>& sums) const;
+    void saveState(StateWriter& out) const;
+    void loadState(StateReader& in);
 
     /// Adds this iteration's estimate of every pixel to sums (r, g, b per pixel,
     /// row-major). `round` counts the estimates added before (it picks which
     /// item-buffer samples this one evaluates). The Phong estimate reads each
-    /// patch's average incoming radiance; a gather pass also adds, to its own
+    /// patch's average incoming radiance. Where that estimate is the same at
+    /// every point of a patch (a flat diffuse patch, or no patch: the
+    /// environment), it is deferred: every such sample enters every
+    /// estimate, with weight 1/S, through a per-patch sum that the retraces
+    /// credit to the pixels (flush()); the other samples are evaluated per
+    /// pixel, samplesPerIteration of them in turn, with weight 1/k; a gather pass also adds, to its own
     /// sums, the correction for the incoming radiance at each visible point
     /// (EyeGatherPass). A direct pass adds, to its own sums, the shadow-ray
     /// direct light at each visible point (one shadow ray, two on non-diffuse
@@ -108,16 +126,35 @@ private:
     Rgb phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const;
     void computePatchEye(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay);
     void buildCornerNeighbours();
+    /// Which patches may be deferred, and whether deferring pays (m_defer).
+    void findDeferrable();
+    /// Which samples of `layer` are deferred, by what the item buffer holds now.
+    void classify(int layer);
+    /// This estimate's Le + w f I of every deferred patch, into m_pending.
+    void accumulateDeferred(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay);
+    /// Credits m_pending to every pixel's samples in `sums`, and clears it.
+    void flush(std::vector<double>& sums);
 
     const Scene& m_scene;
     const PatchGeometry& m_geometry;
     bool m_perPatch = false;
+    bool m_mayDefer = true;
     ItemBuffer m_items;
     int m_samplesPerIteration = 1;
     int m_retraceEvery = 0;
     uint64_t m_seed;
     int64_t m_retraces = 0;  ///< retraces the item buffer has had
     PointGathers m_lineGathers;           ///< the gather pass's points, sample j of pixel p at p·k + j
+    // Deferred samples (accumulate()). Slot 0 is the environment, slot i + 1
+    // patch i; m_pending holds each slot's sum of its estimates since the
+    // last flush.
+    static constexpr uint32_t kNotDeferred = UINT32_MAX;
+    bool m_defer = false;                 ///< false: every sample per pixel, as without deferral
+    std::vector<int8_t> m_patchSide;      ///< per patch: 0 not deferrable, else the eye's side of its constant normal
+    std::vector<uint32_t> m_deferrable;   ///< the patches with m_patchSide ≠ 0, in order
+    std::vector<uint32_t> m_slot;         ///< per item-buffer sample (as samples): its slot, or kNotDeferred
+    std::vector<double> m_pending;        ///< r, g, b per slot
+    std::vector<std::vector<uint32_t>> m_perPixel;  ///< per layer, the pixels whose sample is not deferred
     // Per-patch estimate (EyeEstimate::PerPatch).
     std::vector<Rgb> m_patchEye;          ///< Leye[i]
     std::vector<Rgb> m_cornerEye;         ///< smoothed value at corner 3i+k
