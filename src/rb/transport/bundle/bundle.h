@@ -241,7 +241,14 @@ int defaultGatherEvery(size_t pixels, int mapResolution);
 /// iterations: at most 0.8 here. The room at 64×48 (P/N² = 0.016) is on, and
 /// its error at 60 s fell from 2.5% to 1.2%; the Cornell box at 256² (0.41)
 /// is off, where a pass costs three iterations and did not pay.
-bool defaultFinalGather(size_t pixels, int mapResolution);
+/// Also on when the patches are coarse for the image, P ≥ 16 per patch: the
+/// per-point gather then reads senders whose direct light is averaged over
+/// patches many pixels wide, and only the final gather's shadow ray at the
+/// sender resolves it. The Cornell box at 256² with 2684 patches (24 pixels
+/// each) kept 32×32 blocks of the floor before the short block 1.5–2.3%
+/// bright after 64k iterations without it, and none beyond 1% with it; at
+/// 10380 patches (6.3 each) no block is beyond 1% without it (docs/experiments.md).
+bool defaultFinalGather(size_t pixels, int mapResolution, size_t patches);
 
 /// The method's default tessellation for coarsely modelled scenes: a
 /// finite-element method needs patches smaller than the features of the light,

@@ -78,7 +78,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     if (m_direct) m_directSum = ImageSum(pixels);
     if (options.gather == BundleOptions::Gather::Line && m_engine->ordersLines()) m_gatherSum = ImageSum(pixels);
     if (m_options.finalGather == BundleOptions::FinalGatherMode::Auto)
-        m_options.finalGather = defaultFinalGather(pixels, m_mapResolution) ? BundleOptions::FinalGatherMode::On
+        m_options.finalGather = defaultFinalGather(pixels, m_mapResolution, n) ? BundleOptions::FinalGatherMode::On
                                                                             : BundleOptions::FinalGatherMode::Off;
     if (m_options.finalGather == BundleOptions::FinalGatherMode::On) {
         m_finalGather = std::make_unique<FinalGather>(scene, m_geometry, m_direct.get());

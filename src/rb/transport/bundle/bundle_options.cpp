@@ -41,8 +41,9 @@ int defaultGatherEvery(size_t pixels, int mapResolution) {
     return int(std::clamp(std::ceil(20.0 * double(pixels) / std::max(lines, 1.0)), 1.0, 8.0));
 }
 
-bool defaultFinalGather(size_t pixels, int mapResolution) {
-    return double(pixels) <= 0.1 * double(mapResolution) * double(mapResolution);
+bool defaultFinalGather(size_t pixels, int mapResolution, size_t patches) {
+    return double(pixels) <= 0.1 * double(mapResolution) * double(mapResolution) ||
+           double(pixels) >= 16.0 * double(patches);
 }
 
 }  // namespace rb

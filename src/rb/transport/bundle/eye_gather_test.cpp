@@ -124,6 +124,20 @@ TEST(EyeGather, PassesAreAsRareAsTheirCostAgainstTheMapsAsks) {
     EXPECT_EQ(defaultGatherEvery(1, 1), 8);
 }
 
+TEST(FinalGather, AutoIsOnWhereAPassIsCheapOrThePatchesAreCoarseForTheImage) {
+    // The Cornell box at 256² with its default 10380 patches and 408² map: off.
+    EXPECT_FALSE(defaultFinalGather(256 * 256, 408, 10380));
+    // The same image at 2684 patches (a 207² map): 24 pixels per patch, on.
+    EXPECT_TRUE(defaultFinalGather(256 * 256, 207, 2684));
+    // The room at 64×48 with its 9528 patches: few pixels for the map, on.
+    EXPECT_TRUE(defaultFinalGather(64 * 48, 390, 9528));
+    // The thresholds themselves: P = 0.1 N², P = 16 per patch.
+    EXPECT_TRUE(defaultFinalGather(1000, 100, 1000));
+    EXPECT_FALSE(defaultFinalGather(1001, 100, 1000));
+    EXPECT_TRUE(defaultFinalGather(16000, 100, 1000));
+    EXPECT_FALSE(defaultFinalGather(15999, 100, 1000));
+}
+
 TEST(EyeGather, RadiusShrinksAsPhotonMappingsDoes) {
     EXPECT_FLOAT_EQ(gatherRadius(2.0f, 0), 2.0f);
     // r ∝ n^(-1/6) asymptotically: 64× the estimates halves it.
