@@ -21,6 +21,15 @@ constexpr int kRowsPerTask = 4;
 /// that smoothing does not blur across creases (box corners) or materials.
 constexpr float kSmoothCos = 0.7f;
 
+/// The reflected part of a Lambert surface's Phong estimate: f is constant on
+/// the eye's side of the normal, so only which of ±d lies on that side
+/// matters. cosDEye: dot(n, d) times the eye's side of n (its sign alone).
+Rgb lambertReflected(const BundleMaterial& m, float cosDEye, Rgb Iminus, Rgb Iplus, float weight, bool twoWay) {
+    if (cosDEye < 0) return (weight * m.diffuseF) * Iminus;  // ωi = -d
+    if (twoWay && cosDEye > 0) return (weight * m.diffuseF) * Iplus;
+    return {};
+}
+
 void addPixel(std::vector<double>& sums, size_t p, Rgb v) {
     sums[3 * p] += double(v.r);
     sums[3 * p + 1] += double(v.g);
@@ -110,9 +119,9 @@ void EyeEstimator::accumulateDeferred(const PatchIncoming& incoming, Vec3 d, flo
             // As phong() with the patch's normal and side.
             Rgb P;
             if ((code & kFront) && !m.emission.isBlack()) P = m.emission;
-            const float cosD = dot(m_geometry.patches[i].n[0], d) * ((code & kPositiveSide) ? 1.0f : -1.0f);
-            if (cosD < 0) P += (weight * m.diffuseF) * incoming.minus[i];
-            if (twoWay && cosD > 0) P += (weight * m.diffuseF) * incoming.plus[i];
+            const float side = (code & kPositiveSide) ? 1.0f : -1.0f;
+            P += lambertReflected(m, dot(m_geometry.patches[i].n[0], d) * side, incoming.minus[i], incoming.plus[i],
+                                  weight, twoWay);
             double* q = &m_pending[3 * (size_t(i) + 1)];
             q[0] += double(P.r);
             q[1] += double(P.g);
@@ -193,14 +202,8 @@ Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, floa
     // Emission is one-sided about the geometric normal.
     Rgb P;
     if (!m.emission.isBlack() && dot(s.toEye, m_geometry.frames[s.patch].n) > 0) P = m.emission;
-    if (m.diffuse) {
-        // Lambert: f is constant on the eye's side of the shading frame, so only
-        // the side of ±d matters — one dot product instead of a frame.
-        float cosD = dot(s.normal, d);
-        if (cosD * s.cosEye < 0) P += (weight * m.diffuseF) * Iminus;   // ωi = -d
-        if (twoWay && cosD * s.cosEye > 0) P += (weight * m.diffuseF) * Iplus;
-        return P;
-    }
+    // Lambert: one dot product instead of a frame.
+    if (m.diffuse) return P + lambertReflected(m, dot(s.normal, d) * s.cosEye, Iminus, Iplus, weight, twoWay);
     // BSDF in the shading frame at the exact point (Phong interpolation).
     Frame f(s.normal);
     Vec3 wo = f.toLocal(s.toEye);
