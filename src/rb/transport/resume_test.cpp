@@ -8,6 +8,7 @@
 #include "rb/sampling/sequences.h"
 #include "rb/scene/loader.h"
 #include "rb/scene/scene_hash.h"
+#include "rb/transport/bundle/bundle_iteration.h"
 #include "rb/transport/methods.h"
 #include "rb/transport/resume.h"
 
@@ -17,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <tuple>
 
 namespace rb {
 namespace {
@@ -31,13 +33,15 @@ ParameterSet parameters(const Flags& flags) {
     return p;
 }
 
-const Scene& scene(const std::string& name) {
-    static std::map<std::string, std::unique_ptr<Scene>> scenes;
-    std::unique_ptr<Scene>& s = scenes[name];
+/// The scene at size² pixels and about `patches` patches; by default fewer
+/// pixels than patches, so the bundle eye defers nothing.
+const Scene& scene(const std::string& name, int size = 24, int patches = 2000) {
+    static std::map<std::tuple<std::string, int, int>, std::unique_ptr<Scene>> scenes;
+    std::unique_ptr<Scene>& s = scenes[{name, size, patches}];
     if (!s) {
         LoadOptions lo;
-        lo.targetPatches = 2000;
-        lo.width = lo.height = 24;
+        lo.targetPatches = patches;
+        lo.width = lo.height = size;
         s = loadScene(name, lo);
     }
     return *s;
@@ -56,8 +60,9 @@ std::vector<uint8_t> stateOf(const Integrator& integrator) {
 
 /// Runs `total` iterations straight and again as `split`, save, load into a
 /// fresh integrator, the rest; expects the same image and the same state.
-void expectResumeIsExact(const std::string& sceneName, const Flags& flags, int split, int total) {
-    const Scene& s = scene(sceneName);
+void expectResumeIsExact(const std::string& sceneName, const Flags& flags, int split, int total, int size = 24,
+                         int patches = 2000) {
+    const Scene& s = scene(sceneName, size, patches);
     std::string what = sceneName;
     for (const auto& [name, value] : flags) what += " --" + name + " " + value;
     SCOPED_TRACE(what);
@@ -82,6 +87,14 @@ void expectResumeIsExact(const std::string& sceneName, const Flags& flags, int s
     EXPECT_EQ(resumed->image().pixels(), expected.pixels());
     EXPECT_EQ(stateOf(*resumed), expectedState);
     EXPECT_GT(expected.mean().average(), 0.0f);
+}
+
+TEST(Resume, TheEyesDeferredSumsCrossTheSplit) {
+    // 48² pixels for about 600 patches: the eye defers the walls' samples.
+    const Scene& s = scene("cornell-glossy", 48, 600);
+    EXPECT_TRUE(BundleIteration(s, RenderSettings(), BundleOptions()).eyeDefers());
+    expectResumeIsExact("cornell-glossy", {}, 5, 11, 48, 600);  // pending since the start
+    expectResumeIsExact("cornell-glossy", {{"eye-retrace-every", "3"}}, 5, 11, 48, 600);  // flushed on both sides
 }
 
 TEST(Resume, BundleWithEverySequenceIsBitIdentical) {

@@ -73,6 +73,8 @@ public:
     void loadState(StateReader& in);
 
     const PhaseTimes& times() const { return m_times; }
+    /// Whether the eye defers the samples of flat diffuse patches (EyeEstimator::accumulate).
+    bool eyeDefers() const { return m_eye.defers(); }
     void resetTimes() { m_times = {}; }
     /// Memory that grows with the patch count, per patch: the iteration state
     /// (L and I for ±d: 48 B) plus the static data the iteration reads.

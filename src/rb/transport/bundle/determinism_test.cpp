@@ -55,6 +55,21 @@ TEST(Determinism, SameSeedGivesBitIdenticalImagesForAnyThreadCount) {
         }
 }
 
+TEST(Determinism, TheEyesDeferredSumsGiveBitIdenticalImagesForAnyThreadCount) {
+    // More pixels than patches, so that the eye defers the walls' samples;
+    // a retrace (and its flush) every other estimate.
+    LoadOptions lo;
+    lo.targetPatches = 600;
+    lo.width = lo.height = 48;
+    auto scene = loadScene("cornell-glossy", lo);
+    BundleOptions o;
+    o.eyeRetraceEvery = 2;
+    EXPECT_TRUE(BundleIteration(*scene, RenderSettings(), o).eyeDefers());
+    const Film one = render(*scene, o, 5, 1, 12);
+    expectIdentical(one, render(*scene, o, 5, 2, 12), "1 vs 2 threads");
+    EXPECT_TRUE(one.allFinite());
+}
+
 TEST(Determinism, TheMapsScratchBudgetDoesNotChangeABit) {
     // 10 KiB of scratch (about 280 fragments) cuts the 219² map of 3000
     // patches into hundreds of stretches, and its rows into spans of pixels;

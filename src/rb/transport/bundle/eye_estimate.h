@@ -116,6 +116,8 @@ public:
     /// Seconds the last gather pass spent reading the transfer's lines.
     double lineGatherSeconds() const { return m_lineGathers.seconds(); }
 
+    /// Whether some samples are deferred (accumulate()).
+    bool defers() const { return m_defer; }
     int width() const { return m_items.width; }
     int height() const { return m_items.height; }
     size_t bytes() const;
