@@ -10,22 +10,27 @@
 #include <tbb/global_control.h>
 
 #include <map>
+#include <string>
+#include <tuple>
 #include <memory>
 
 namespace rb {
 namespace {
 
-const Scene& cornell(int patches, int resolution = 512) {
-    static std::map<std::pair<int, int>, std::unique_ptr<Scene>> cache;
-    auto& s = cache[{patches, resolution}];
+/// A built-in scene at an image resolution; patches 0 = the scene's own tessellation.
+const Scene& builtin(const std::string& name, int patches, int resolution) {
+    static std::map<std::tuple<std::string, int, int>, std::unique_ptr<Scene>> cache;
+    auto& s = cache[{name, patches, resolution}];
     if (!s) {
         LoadOptions lo;
         lo.targetPatches = patches;
         lo.width = lo.height = resolution;
-        s = loadScene("cornell", lo);
+        s = loadScene(name, lo);
     }
     return *s;
 }
+
+const Scene& cornell(int patches, int resolution = 512) { return builtin("cornell", patches, resolution); }
 
 void report(benchmark::State& state, const BundleIteration& it, int64_t n);
 
@@ -85,6 +90,21 @@ void BM_DefaultCornell256(benchmark::State& state) {
     measure(state, scene, settings, options);
 }
 
+/// The paper's sphere-flake (57k patches, gold conductors on a Phong floor) as
+/// `raybundle render flake --map-resolution 512 --resolution 512x512` runs it
+/// (issue 13's goal 1). Args: threads, direct light (0 shadow rays, the
+/// default; 1 bundles only, the pure method).
+void BM_SphereFlake(benchmark::State& state) {
+    const Scene& scene = builtin("flake", 0, 512);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+    RenderSettings settings;
+    BundleOptions options;
+    options.mapResolution = 512;
+    options.direct = state.range(1) == 0 ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
+    options.gatherFrom = 0;  // the gather's passes as they run after the default's 1000th estimate
+    measure(state, scene, settings, options);
+}
+
 /// The exact engine's scratch budget (BundleOptions::mapMemory): 50k
 /// patches, 512² map, the pure method (the transfer's share is largest).
 /// Args: budget in KiB (0 = the default: the map at once), threads. The
@@ -130,6 +150,13 @@ BENCHMARK(BM_BundleIteration)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);
+
+BENCHMARK(BM_SphereFlake)
+    ->ArgNames({"threads", "pureBundle"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 BENCHMARK(BM_MapStretches)
     ->ArgNames({"mapKiB", "threads"})

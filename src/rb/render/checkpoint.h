@@ -30,7 +30,7 @@
 
 namespace rb {
 
-inline constexpr uint32_t kCheckpointVersion = 2;  // 2: the bundle eye's deferred sums
+inline constexpr uint32_t kCheckpointVersion = 3;  // 2: the bundle eye's deferred sums; 3: the patches' last shadow samples
 
 /// What a checkpoint says of the run besides the integrator's state.
 struct CheckpointInfo {

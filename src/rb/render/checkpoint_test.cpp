@@ -130,10 +130,11 @@ TEST(Checkpoint, EveryTruncationAndEveryDamagedByteIsOneNamedInputError) {
     EXPECT_EQ(inputErrorMessage(openAndRestore),
               bad + ": error: checkpoint is damaged: its checksum does not match its contents");
     std::vector<uint8_t> later = bytes;
-    later[8] = 3;
+    later[8] = uint8_t(kCheckpointVersion + 1);
     writeBytes(bad, later);
     EXPECT_EQ(inputErrorMessage(openAndRestore),
-              bad + ": error: checkpoint format version 3; this raybundle reads version 2");
+              bad + ": error: checkpoint format version " + std::to_string(kCheckpointVersion + 1) +
+                  "; this raybundle reads version " + std::to_string(kCheckpointVersion));
 }
 
 TEST(Checkpoint, AFileThatIsNoCheckpointIsNamed) {

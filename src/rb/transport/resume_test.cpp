@@ -131,6 +131,8 @@ TEST(Resume, BundleWithEverySchemeAndOptionIsBitIdentical) {
     };
     for (const Flags& flags : variants) expectResumeIsExact("cornell", flags, 5, 11);
     expectResumeIsExact("cornell-glossy", {}, 5, 11);
+    // The glossy patches' last shadow samples, cast at 4, are sent again after the split.
+    expectResumeIsExact("cornell-glossy", {{"patch-direct-every", "4"}}, 5, 11);
     expectResumeIsExact("cornell-glossy", {{"scheme", "dstep"}, {"walk-length", "3"}}, 4, 9);
     // D-step's final gather holds a walk apart until it is complete: split in a walk's middle.
     expectResumeIsExact("cornell-glossy", {{"scheme", "dstep"}, {"walk-length", "3"}, {"final-gather-from", "0"}}, 4, 9);

@@ -124,11 +124,13 @@ struct BundleOptions {
     /// With Direct::Shadow: diffuse patches send the average of all their
     /// shadow-ray estimates so far, not only this iteration's (DirectAverage).
     bool averageDirect = true;
-    /// With Direct::Shadow and averageDirect: the diffuse patches' shadow rays
-    /// run in every k-th source iteration only; in between those patches send
-    /// their average as it is. It stays unbiased (the average is of unbiased
-    /// estimates whatever their number), and the rays cost a third of an
-    /// iteration where the map is small (docs/experiments.md).
+    /// With Direct::Shadow and averageDirect: the patches' shadow rays run in
+    /// every k-th source iteration only; in between the diffuse patches send
+    /// their average as it is, the others their last light sample toward the
+    /// new ±d (DirectAverage). It stays unbiased (an average of unbiased
+    /// estimates whatever their number; a sample drawn independently of d),
+    /// and the rays cost a third of an iteration where the map is small
+    /// (docs/experiments.md), and half of the sphere-flake's (docs/performance.md).
     int patchDirectEvery = 8;
     /// How the iterations are combined [SK98 §2.1; docs/algorithms.md].
     /// Normal: L_n = Le + T*_n L_{n-1}, the image is the average of the n estimates.
@@ -206,8 +208,8 @@ inline const OptionTable<BundleOptions>& bundleParameters() {
                         "direct shadow: diffuse patches send the average of their shadow-ray estimates (on) or "
                         "only this iteration's (off)"),
         numberOption<O>("patch-direct-every", &O::patchDirectEvery, 1, 1000000,
-                        "direct shadow, average-direct on: the diffuse patches' shadow rays run in every K-th "
-                        "iteration only, their average in between"),
+                        "direct shadow, average-direct on: the patches' shadow rays run in every K-th iteration "
+                        "only; in between diffuse patches send their average, others their last sample"),
         schemeRow<O>(&O::scheme),
         walkLengthRow<O>(&O::walkLength),
     };

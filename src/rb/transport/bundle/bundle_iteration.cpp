@@ -210,6 +210,8 @@ void BundleIteration::saveState(StateWriter& out) const {
     out.values("direct-average.front", m_directAverage.front);
     out.values("direct-average.back", m_directAverage.back);
     out.value("direct-average.count", m_directAverage.count);
+    out.values("direct-average.last-in", m_directAverage.lastIn);
+    out.values("direct-average.last-G", m_directAverage.lastG);
     out.values("semi-average.front", m_average.front);
     out.values("semi-average.back", m_average.back);
     out.state("bundle-sum", m_bundleSum);
@@ -242,6 +244,8 @@ void BundleIteration::loadState(StateReader& in) {
     in.values("direct-average.front", m_directAverage.front);
     in.values("direct-average.back", m_directAverage.back);
     m_directAverage.count = in.value<int64_t>("direct-average.count");
+    in.values("direct-average.last-in", m_directAverage.lastIn);
+    in.values("direct-average.last-G", m_directAverage.lastG);
     in.values("semi-average.front", m_average.front);
     in.values("semi-average.back", m_average.back);
     in.state("bundle-sum", m_bundleSum);
@@ -311,8 +315,9 @@ double BundleIteration::bytesPerPatch() const {
     size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
                     m_D.plus.capacity() + m_D.minus.capacity() + m_average.front.capacity() +
                     m_average.back.capacity() + m_directAverage.front.capacity() +
-                    m_directAverage.back.capacity()) *
+                    m_directAverage.back.capacity() + m_directAverage.lastG.capacity()) *
                    sizeof(Rgb);
+    bytes += m_directAverage.lastIn.capacity() * sizeof(Vec3);
     bytes += m_geometry.frames.capacity() * sizeof(Frame) + m_geometry.invArea.capacity() * sizeof(float) +
              m_geometry.material.capacity() * sizeof(uint32_t);
     return double(bytes) / double(n);

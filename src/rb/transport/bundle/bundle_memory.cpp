@@ -39,6 +39,8 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     if (finalGather) perPatch += 24;
     // The eye's deferred sums, its side and its place in the list (EyeEstimator; a bound).
     if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 24 + 1 + 4;
+    // The non-diffuse patches' last shadow-ray samples (DirectAverage; a bound).
+    if (options.direct == BundleOptions::Direct::Shadow && options.averageDirect) perPatch += 24;
     m.add("patch state (" + times(patches, "patches", perPatch) + ")", patches * perPatch);
 
     const double pixels = double(size.width) * double(size.height);

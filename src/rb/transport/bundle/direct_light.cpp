@@ -66,6 +66,7 @@ DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, std:
     for (size_t m = 0; m < shadow.size(); ++m)
         if (!m_shadowMaterial[m]) shadow[m].emission = Rgb();
     m_sampler = EmitterSampler(scene.patches(), shadow);
+    for (uint32_t material : geometry.material) m_anyNonDiffuse |= !geometry.materials[material].diffuse;
 }
 
 void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average,
@@ -76,6 +77,8 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
     if (average) {
         average->front.resize(n);
         average->back.resize(n);
+        average->lastIn.resize(m_anyNonDiffuse ? n : 0);
+        average->lastG.resize(m_anyNonDiffuse ? n : 0);
         if (average->count == 0) sampleAveraged = true;  // the average needs a first estimate
         if (sampleAveraged) ++average->count;
     }
@@ -91,9 +94,18 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 const Frame& f = m_geometry.frames[i];
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
                 const bool averaged = average && m.diffuse;
+                const bool keepsLast = average && !m.diffuse;
                 const Vec3 out1 = f.toLocal(d);
                 if (averaged && !sampleAveraged) {
                     sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
+                    continue;
+                }
+                if (keepsLast && !sampleAveraged) {
+                    const Rgb G = average->lastG[i];
+                    if (G.isBlack()) continue;
+                    const Vec3 in = average->lastIn[i];
+                    out.plus[i] = evalBsdf(m, in, out1) * G;
+                    out.minus[i] = evalBsdf(m, in, -out1) * G;
                     continue;
                 }
                 Vec3 x = patch.point(uniformTriangle(rng.next2D()));
@@ -103,8 +115,8 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 if (e.valid()) {
                     in = f.toLocal(e.wi);
                     Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
-                    // A diffuse patch's E counts even where f is 0 toward ±d: the average serves all directions.
-                    if ((averaged || !fp.isBlack() || !fm.isBlack()) &&
+                    // A kept sample counts even where f is 0 toward ±d: it serves later directions too.
+                    if ((average || !fp.isBlack() || !fm.isBlack()) &&
                         !m_scene.rays().occluded(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n))) {
                         G = e.Le * (std::fabs(in.z) / e.pdfW);
                         if (!averaged) {
@@ -112,6 +124,10 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                             out.minus[i] = fm * G;
                         }
                     }
+                }
+                if (keepsLast) {
+                    average->lastIn[i] = in;
+                    average->lastG[i] = G;
                 }
                 if (!averaged) continue;
                 if (!G.isBlack()) (in.z > 0 ? average->front[i] : average->back[i]) += G;

@@ -48,9 +48,19 @@ Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit);
 /// lines then carry less of the senders' shadow-ray noise to the receivers.
 /// (The average is fixed by the first n estimates, not by the chain, so no
 /// energy defect comes with it, unlike semi-iteration's.)
+///
+/// A non-diffuse patch's direct light depends on the direction it is sent in,
+/// so it cannot be averaged into E. It keeps its last shadow-ray sample instead
+/// (the incident direction and Le|cos θ|/pdf), and in the iterations that cast
+/// no shadow ray (BundleOptions::patchDirectEvery) it sends f(ωl, ±d) times
+/// that sample toward the new ±d. Each iteration's estimate stays unbiased,
+/// because d is drawn independently of the sample; only consecutive iterations
+/// become correlated.
 struct DirectAverage {
     std::vector<Rgb> front, back;  ///< Σ of the E estimates arriving on each side
     int64_t count = 0;
+    std::vector<Vec3> lastIn;  ///< non-diffuse patches: the last sample's ωl in the patch frame
+    std::vector<Rgb> lastG;    ///< and its Le |cos θ_i| / pdfW (black: occluded or no light); empty if all are diffuse
 };
 
 /// Which emitters the shadow rays serve, and the two direct-light estimators.
@@ -72,8 +82,9 @@ public:
     /// (seed, iteration, chunk of kPatchChunk patches).
     /// With `average`, diffuse patches add this estimate of E to it and send
     /// the average instead (DirectAverage); others keep the fresh estimate.
-    /// With `average` and not `sampleAveraged`, the diffuse patches cast no
-    /// shadow ray and send the average as it is (BundleOptions::patchDirectEvery).
+    /// With `average` and not `sampleAveraged`, no patch casts a shadow ray:
+    /// the diffuse ones send the average as it is, the others their last
+    /// sample toward ±d (BundleOptions::patchDirectEvery).
     void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average = nullptr,
                      bool sampleAveraged = true) const;
 
@@ -93,6 +104,7 @@ private:
     EmitterSampler m_sampler;
     std::vector<uint8_t> m_shadowMaterial;
     uint64_t m_seed;
+    bool m_anyNonDiffuse = false;  ///< some patch is not diffuse: DirectAverage keeps last samples
 };
 
 /// Which materials' emission goes to shadow rays: with Direct::Shadow, emitting

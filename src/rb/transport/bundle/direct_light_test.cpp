@@ -11,6 +11,7 @@
 #include "rb/transport/bundle/bundle_test_util.h"
 #include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/eye_estimate.h"
+#include "rb/sampling/warp.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 
 #include <gtest/gtest.h>
@@ -97,6 +98,58 @@ void checkEyeDirect(const std::string& sceneName) {
 TEST(EyeDirect, ShadowRaysMatchOneBouncePathTracerOnDiffuseBox) { checkEyeDirect("cornell"); }
 
 TEST(EyeDirect, ShadowRaysWithMisMatchOneBouncePathTracerOnGlossyBox) { checkEyeDirect("cornell-glossy"); }
+
+// Between their shadow rays (patch-direct-every), non-diffuse patches send
+// their last light sample toward the new ±d (DirectAverage). Over random
+// directions the power they send must have the mean of fresh estimates. Both
+// run on the same directions and, at the iterations that cast rays, the same
+// light samples, so their difference is paired; consecutive iterations share
+// a sample, so the standard error is of batch means over kEvery iterations,
+// which are independent.
+TEST(DirectLight, GlossyPatchesSendTheirLastSampleWithoutBias) {
+    constexpr int kEvery = 8, kSampleBatches = 1500;
+    LoadOptions lo;
+    lo.width = lo.height = 8;
+    lo.targetPatches = 600;
+    auto scene = loadScene("cornell-glossy", lo);
+    BundleOptions options;
+    PatchGeometry geometry = PatchGeometry::build(scene->patches());
+    geometry.materials = bundleMaterials(*scene, shadowMaterials(*scene, options));
+    DirectLight direct(*scene, geometry, shadowMaterials(*scene, options), 7);
+    std::vector<size_t> glossy;
+    for (size_t i = 0; i < geometry.size(); ++i)
+        if (!geometry.materials[geometry.material[i]].diffuse) glossy.push_back(i);
+    ASSERT_GT(glossy.size(), 20u);
+
+    // Power sent along ±d by the glossy patches: Σ A_i (D_i(+d) + D_i(−d)).
+    auto power = [&](const PatchRadiance& D) {
+        double sum = 0;
+        for (size_t i : glossy) sum += double((D.plus[i] + D.minus[i]).average()) / double(geometry.invArea[i]);
+        return sum;
+    };
+    DirectAverage freshAverage, keptAverage;
+    PatchRadiance freshD, keptD;
+    Rng directions(3);
+    std::vector<double> fresh, difference;
+    for (int b = 0; b < kSampleBatches; ++b) {
+        double f = 0, k = 0;
+        for (int j = 0; j < kEvery; ++j) {
+            const int64_t iteration = int64_t(b) * kEvery + j;
+            const Vec3 d = uniformSphere(directions.next2D());
+            direct.patchDirect(d, iteration, freshD, &freshAverage, true);
+            direct.patchDirect(d, iteration, keptD, &keptAverage, j == 0);
+            f += power(freshD);
+            k += power(keptD);
+        }
+        fresh.push_back(f / kEvery);
+        difference.push_back((k - f) / kEvery);
+    }
+    const test::MeanAndError mean = test::meanAndError(fresh), diff = test::meanAndError(difference);
+    std::printf("glossy patches' direct power: fresh %.2f, last sample kept − fresh %+.2f ± %.2f\n", mean.mean,
+                diff.mean, diff.stdError);
+    EXPECT_LE(std::fabs(diff.mean), 4.0 * diff.stdError);
+    test::expectResolves(test::Comparison{"glossy patches' direct power", mean.mean, diff.stdError}, 4.0);
+}
 
 TEST(DirectLight, LargeEmittersStayOnTheBundles) {
     LoadOptions lo;
