@@ -65,6 +65,18 @@ Vec3 offsetPoint(Vec3 p, Vec3 n, Vec3 towards) {
     return p + n * (side * offsetScale(p));
 }
 
+/// Rays per Embree stream call: a stack buffer, enough for Embree to form
+/// full packets of 16.
+constexpr size_t kStream = 64;
+
+RTCIntersectContext contextFor(RayCaster::Coherence coherence) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = coherence == RayCaster::Coherence::Coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                                : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    return context;
+}
+
 RTCRay toRtcRay(const Ray& ray) {
     RTCRay r{};
     r.org_x = ray.o.x;
@@ -145,6 +157,44 @@ std::optional<Hit> RayCaster::intersect(const Ray& ray) const {
     RB_CHECK(rayHit.hit.primID < m_impl->patchCount);
     // Embree's hit point is (1-u-v) p0 + u p1 + v p2, which is Patch::point's (b1, b2).
     return Hit{rayHit.hit.primID, rayHit.ray.tfar, Vec2(rayHit.hit.u, rayHit.hit.v)};
+}
+
+void RayCaster::intersect(std::span<const Ray> rays, std::span<std::optional<Hit>> hits, Coherence coherence) const {
+    RB_CHECK(rays.size() == hits.size());
+    RTCIntersectContext context = contextFor(coherence);
+    alignas(16) RTCRayHit stream[kStream];
+    for (size_t first = 0; first < rays.size(); first += kStream) {
+        const size_t n = std::min(kStream, rays.size() - first);
+        for (size_t i = 0; i < n; ++i) {
+            stream[i] = RTCRayHit{};
+            stream[i].ray = toRtcRay(rays[first + i]);
+            stream[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            stream[i].hit.primID = RTC_INVALID_GEOMETRY_ID;
+            stream[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect1M(m_impl->scene.scene, &context, stream, unsigned(n), sizeof(RTCRayHit));
+        for (size_t i = 0; i < n; ++i) {
+            const RTCRayHit& h = stream[i];
+            if (h.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                hits[first + i].reset();
+                continue;
+            }
+            RB_CHECK(h.hit.primID < m_impl->patchCount);
+            hits[first + i] = Hit{h.hit.primID, h.ray.tfar, Vec2(h.hit.u, h.hit.v)};
+        }
+    }
+}
+
+void RayCaster::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, Coherence coherence) const {
+    RB_CHECK(rays.size() == blocked.size());
+    RTCIntersectContext context = contextFor(coherence);
+    alignas(16) RTCRay stream[kStream];
+    for (size_t first = 0; first < rays.size(); first += kStream) {
+        const size_t n = std::min(kStream, rays.size() - first);
+        for (size_t i = 0; i < n; ++i) stream[i] = toRtcRay(rays[first + i]);
+        rtcOccluded1M(m_impl->scene.scene, &context, stream, unsigned(n), sizeof(RTCRay));
+        for (size_t i = 0; i < n; ++i) blocked[first + i] = stream[i].tfar < 0.0f;
+    }
 }
 
 bool RayCaster::occluded(const Ray& ray) const {

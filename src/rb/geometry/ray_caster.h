@@ -28,6 +28,16 @@ public:
     std::optional<Hit> intersect(const Ray& ray) const;
     bool occluded(const Ray& ray) const;
 
+    /// How a batch of rays is traced. Coherent: rays of neighbouring origins
+    /// and directions (camera rays through adjacent pixels, shadow rays from
+    /// adjacent points to a small light), which Embree traces together as
+    /// packets; the hits are those of the single-ray queries.
+    enum class Coherence { Incoherent, Coherent };
+    /// hits[i] = intersect(rays[i]) for every i; the spans have one size.
+    void intersect(std::span<const Ray> rays, std::span<std::optional<Hit>> hits, Coherence coherence) const;
+    /// blocked[i] = occluded(rays[i]) for every i; the spans have one size.
+    void occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, Coherence coherence) const;
+
 private:
     struct Impl;
     std::unique_ptr<Impl> m_impl;

@@ -216,15 +216,21 @@ TEST(SpawnRayTo, ShadowRaysInsideClosedEmptyBoxAreNeverOccluded) {
     EXPECT_EQ(occludedCount, 0);
 }
 
-TEST(RayCaster, ConcurrentQueriesMatchSerial) {
-    // 3000 random triangles in a 10^3 cube, 40000 random rays through it.
-    Rng rng(99);
+/// 3000 random triangles of about unit size in a 10^3 cube.
+std::vector<Patch> randomTriangles(Rng& rng) {
     std::vector<Patch> patches;
     for (int i = 0; i < 3000; ++i) {
         Vec3 c(10 * rng.next1D(), 10 * rng.next1D(), 10 * rng.next1D());
         auto jitter = [&] { return c + Vec3(rng.next1D() - 0.5f, rng.next1D() - 0.5f, rng.next1D() - 0.5f); };
         patches.push_back(makeFlatPatch(jitter(), jitter(), jitter(), 0, 0));
     }
+    return patches;
+}
+
+TEST(RayCaster, ConcurrentQueriesMatchSerial) {
+    // 3000 random triangles in a 10^3 cube, 40000 random rays through it.
+    Rng rng(99);
+    std::vector<Patch> patches = randomTriangles(rng);
     RayCaster caster(patches);
     constexpr int kRays = 40000;
     std::vector<Ray> rays(kRays);
@@ -262,6 +268,47 @@ TEST(RayCaster, ConcurrentQueriesMatchSerial) {
     int mismatches = 0;
     for (int i = 0; i < kRays; ++i) mismatches += !same(serial[size_t(i)], parallel[size_t(i)]);
     EXPECT_EQ(mismatches, 0);
+}
+
+TEST(RayCaster, BatchesGiveTheSingleRaysHitsBitForBit) {
+    // 3000 random triangles in a 10^3 cube. Coherent: a pinhole's rays through
+    // a 100×100 grid, as the item buffer casts them; incoherent: random rays,
+    // some of them shorter than their first hit. A count that is no multiple
+    // of the stream size leaves a partial stream at the end.
+    Rng rng(7);
+    std::vector<Patch> patches = randomTriangles(rng);
+    RayCaster caster(patches);
+    std::vector<Ray> coherent, incoherent;
+    for (int y = 0; y < 100; ++y)
+        for (int x = 0; x < 100; ++x)
+            coherent.push_back(Ray{Vec3(5, 5, -5), normalize(Vec3(0.01f * float(x) - 0.5f, 0.01f * float(y) - 0.5f, 1))});
+    coherent.pop_back();
+    for (int i = 0; i < 9999; ++i)
+        incoherent.push_back(Ray{Vec3(10 * rng.next1D(), 10 * rng.next1D(), 10 * rng.next1D()),
+                                 uniformSphere(rng.next2D()), 0.0f, 5.0f * rng.next1D()});
+    for (auto [rays, coherence] : {std::pair{&coherent, RayCaster::Coherence::Coherent},
+                                   std::pair{&incoherent, RayCaster::Coherence::Incoherent},
+                                   std::pair{&incoherent, RayCaster::Coherence::Coherent}}) {
+        std::vector<std::optional<Hit>> hits(rays->size());
+        std::vector<uint8_t> blocked(rays->size());
+        caster.intersect(*rays, hits, coherence);
+        caster.occluded(*rays, blocked, coherence);
+        int mismatches = 0, found = 0;
+        for (size_t i = 0; i < rays->size(); ++i) {
+            const std::optional<Hit> one = caster.intersect((*rays)[i]);
+            found += one.has_value();
+            mismatches += blocked[i] != uint8_t(caster.occluded((*rays)[i]));
+            if (one.has_value() != hits[i].has_value()) {
+                ++mismatches;
+            } else if (one) {
+                mismatches += one->patch != hits[i]->patch || std::memcmp(&one->t, &hits[i]->t, sizeof(float)) != 0 ||
+                              std::memcmp(&one->bary, &hits[i]->bary, sizeof(Vec2)) != 0;
+            }
+        }
+        EXPECT_EQ(mismatches, 0);
+        EXPECT_GT(found, int(rays->size()) / 10);
+        EXPECT_LT(found, int(rays->size()) - int(rays->size()) / 10);
+    }
 }
 
 TEST(RayCaster, BuildIsIndependentOfThreadCount) {

@@ -138,49 +138,92 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
 }
 
 Rgb DirectLight::eyeDirect(const ItemSample& s, Vec3 uLight, Rng& rng) const {
-    if (s.patch == kNoPatch || m_sampler.empty()) return {};
-    const Patch& patch = m_scene.patch(s.patch);
-    const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
-    const Vec3 p = patch.point(s.bary);
-    const Frame frame(s.normal);
-    const Vec3 wo = frame.toLocal(s.toEye);
-    if (!sidesAgree(s.toEye, patch.ng, wo.z)) return {};
+    const ItemSample* one = &s;
     Rgb L;
-    // Next-event estimation. Diffuse BSDFs take it alone (weight 1): their
-    // cosine lobe would find the light less often than area sampling does.
-    EmitterConnection e = connectToEmitter(m_sampler, p, uLight.x, {uLight.y, uLight.z});
-    if (e.valid()) {
-        Vec3 wi = frame.toLocal(e.wi);
-        if (sidesAgree(e.wi, patch.ng, wi.z)) {
-            Rgb f = evalBsdf(m, wi, wo);
-            if (!f.isBlack() && !m_scene.rays().occluded(spawnRayTo(p, patch.ng, e.sample.p, e.sample.n))) {
-                float weight = m.diffuse ? 1.0f : powerHeuristic(e.pdfW, m.bsdf->pdfW(wi, wo));
-                L += e.Le * f * (std::fabs(wi.z) * weight / e.pdfW);
+    eyeDirect(std::span<const ItemSample* const>(&one, 1), std::span<const Vec3>(&uLight, 1), rng,
+              std::span<Rgb>(&L, 1));
+    return L;
+}
+
+void DirectLight::eyeDirect(std::span<const ItemSample* const> samples, std::span<const Vec3> uLight, Rng& rng,
+                            std::span<Rgb> out) const {
+    RB_CHECK(samples.size() == uLight.size() && samples.size() == out.size());
+    constexpr size_t kBatch = 64;
+    // What a sample's rays add if they get through: the NEE term, and the BSDF
+    // sample's weight and density with the point it leaves from.
+    struct Pending {
+        size_t sample;
+        Rgb value;
+        Vec3 p;
+        float pdfW;
+    };
+    Ray shadowRays[kBatch], bsdfRays[kBatch];
+    Pending nee[kBatch], bsdf[kBatch];
+    uint8_t blocked[kBatch];
+    std::optional<Hit> hits[kBatch];
+    for (size_t first = 0; first < samples.size(); first += kBatch) {
+        const size_t n = std::min(kBatch, samples.size() - first);
+        size_t shadows = 0, bsdfs = 0;
+        for (size_t i = first; i < first + n; ++i) {
+            out[i] = Rgb();
+            const ItemSample& s = *samples[i];
+            if (s.patch == kNoPatch || m_sampler.empty()) continue;
+            const Patch& patch = m_scene.patch(s.patch);
+            const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
+            const Vec3 p = patch.point(s.bary);
+            const Frame frame(s.normal);
+            const Vec3 wo = frame.toLocal(s.toEye);
+            if (!sidesAgree(s.toEye, patch.ng, wo.z)) continue;
+            // Next-event estimation. Diffuse BSDFs take it alone (weight 1): their
+            // cosine lobe would find the light less often than area sampling does.
+            EmitterConnection e = connectToEmitter(m_sampler, p, uLight[i].x, {uLight[i].y, uLight[i].z});
+            if (e.valid()) {
+                Vec3 wi = frame.toLocal(e.wi);
+                if (sidesAgree(e.wi, patch.ng, wi.z)) {
+                    Rgb f = evalBsdf(m, wi, wo);
+                    if (!f.isBlack()) {
+                        float weight = m.diffuse ? 1.0f : powerHeuristic(e.pdfW, m.bsdf->pdfW(wi, wo));
+                        nee[shadows] = {i, e.Le * f * (std::fabs(wi.z) * weight / e.pdfW), p, 0.0f};
+                        shadowRays[shadows++] = spawnRayTo(p, patch.ng, e.sample.p, e.sample.n);
+                    }
+                }
             }
+            if (m.diffuse) continue;
+            // BSDF sampling: finds the highlights that area sampling misses on glossy lobes.
+            float uLobe = rng.next1D();
+            Vec2 uDir = rng.next2D();
+            std::optional<BsdfSample> bs = m.bsdf->sample(wo, uLobe, uDir);
+            if (!bs || !(bs->pdfW > 0) || bs->weight.isBlack()) continue;
+            Vec3 wi = frame.toWorld(bs->wi);
+            if (!sidesAgree(wi, patch.ng, bs->wi.z)) continue;
+            bsdf[bsdfs] = {i, bs->weight, p, bs->pdfW};
+            bsdfRays[bsdfs++] = spawnRay(p, patch.ng, wi);
+        }
+        const RayCaster& rays = m_scene.rays();
+        rays.occluded(std::span<const Ray>(shadowRays, shadows), std::span<uint8_t>(blocked, shadows),
+                      RayCaster::Coherence::Incoherent);
+        rays.intersect(std::span<const Ray>(bsdfRays, bsdfs), std::span<std::optional<Hit>>(hits, bsdfs),
+                       RayCaster::Coherence::Incoherent);
+        for (size_t j = 0; j < shadows; ++j)
+            if (!blocked[j]) out[nee[j].sample] += nee[j].value;
+        for (size_t j = 0; j < bsdfs; ++j) {
+            const std::optional<Hit>& hit = hits[j];
+            // A BSDF ray that hits a non-shadow surface adds nothing: that light is in the bundle part.
+            if (!hit || !shadowMaterial(m_scene.patch(hit->patch).material)) continue;
+            const Vec3 wi = bsdfRays[j].d;
+            Rgb Le = m_scene.emitted(hit->patch, -wi);
+            if (Le.isBlack()) continue;
+            // The density NEE has for this point, measured from the unoffset p as in
+            // connectToEmitter, so the two weights of one light path sum to 1.
+            const Patch& light = m_scene.patch(hit->patch);
+            Vec3 q = light.point(hit->bary);
+            Vec3 toP = bsdf[j].p - q;
+            float dist2 = lengthSquared(toP);
+            float cosLight = dot(toP, light.ng) / std::sqrt(dist2);
+            float pdfLight = cosLight > 0 ? m_sampler.pdfA(hit->patch) * dist2 / cosLight : 0.0f;
+            out[bsdf[j].sample] += Le * bsdf[j].value * powerHeuristic(bsdf[j].pdfW, pdfLight);
         }
     }
-    if (m.diffuse) return L;
-    // BSDF sampling: finds the highlights that area sampling misses on glossy lobes.
-    float uLobe = rng.next1D();
-    Vec2 uDir = rng.next2D();
-    std::optional<BsdfSample> bs = m.bsdf->sample(wo, uLobe, uDir);
-    if (!bs || !(bs->pdfW > 0) || bs->weight.isBlack()) return L;
-    Vec3 wi = frame.toWorld(bs->wi);
-    if (!sidesAgree(wi, patch.ng, bs->wi.z)) return L;
-    std::optional<Hit> hit = m_scene.rays().intersect(spawnRay(p, patch.ng, wi));
-    if (!hit || !shadowMaterial(m_scene.patch(hit->patch).material)) return L;
-    Rgb Le = m_scene.emitted(hit->patch, -wi);
-    if (Le.isBlack()) return L;
-    // The density NEE has for this point, measured from the unoffset p as in
-    // connectToEmitter, so the two weights of one light path sum to 1.
-    const Patch& light = m_scene.patch(hit->patch);
-    Vec3 q = light.point(hit->bary);
-    Vec3 toP = p - q;
-    float dist2 = lengthSquared(toP);
-    float cosLight = dot(toP, light.ng) / std::sqrt(dist2);
-    float pdfLight = cosLight > 0 ? m_sampler.pdfA(hit->patch) * dist2 / cosLight : 0.0f;
-    L += Le * bs->weight * powerHeuristic(bs->pdfW, pdfLight);
-    return L;
 }
 
 }  // namespace rb

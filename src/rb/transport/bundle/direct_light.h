@@ -23,6 +23,7 @@
 #include "rb/sampling/mis.h"
 #include "rb/scene/emitters.h"
 
+#include <span>
 #include <vector>
 
 namespace rb {
@@ -94,6 +95,12 @@ public:
     /// surface adds nothing: that light is in the bundle part.
     /// uLight: the NEE point (patch choice, point on it); rng: the BSDF sample.
     Rgb eyeDirect(const ItemSample& s, Vec3 uLight, Rng& rng) const;
+    /// out[i] = eyeDirect(*samples[i], uLight[i], rng) for every i, to the bit
+    /// and with rng drawn in the same order, but the shadow and BSDF rays of
+    /// up to 64 samples at a time traced together (RayCaster's batches: about
+    /// 1.5 times as fast as one at a time for the eye's shadow rays).
+    void eyeDirect(std::span<const ItemSample* const> samples, std::span<const Vec3> uLight, Rng& rng,
+                   std::span<Rgb> out) const;
 
     /// Stream base of the eye RNG: Rng(seed, eyeStream(round, task)).
     uint64_t seed() const { return m_seed; }

@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace rb {
 namespace {
@@ -99,6 +100,28 @@ TEST(EyeDirect, ShadowRaysMatchOneBouncePathTracerOnDiffuseBox) { checkEyeDirect
 
 TEST(EyeDirect, ShadowRaysWithMisMatchOneBouncePathTracerOnGlossyBox) { checkEyeDirect("cornell-glossy"); }
 
+/// The glossy Cornell box at size² pixels and about 600 patches, with its
+/// patch geometry and shadow-ray direct light (the default options).
+struct GlossyBox {
+    std::unique_ptr<Scene> scene;
+    PatchGeometry geometry;
+    DirectLight direct;
+    GlossyBox(int size, uint64_t seed)
+        : scene(load(size)), geometry(geometryOf(*scene)),
+          direct(*scene, geometry, shadowMaterials(*scene, BundleOptions()), seed) {}
+    static std::unique_ptr<Scene> load(int size) {
+        LoadOptions lo;
+        lo.width = lo.height = size;
+        lo.targetPatches = 600;
+        return loadScene("cornell-glossy", lo);
+    }
+    static PatchGeometry geometryOf(const Scene& s) {
+        PatchGeometry g = PatchGeometry::build(s.patches());
+        g.materials = bundleMaterials(s, shadowMaterials(s, BundleOptions()));
+        return g;
+    }
+};
+
 // Between their shadow rays (patch-direct-every), non-diffuse patches send
 // their last light sample toward the new ±d (DirectAverage). Over random
 // directions the power they send must have the mean of fresh estimates. Both
@@ -108,14 +131,9 @@ TEST(EyeDirect, ShadowRaysWithMisMatchOneBouncePathTracerOnGlossyBox) { checkEye
 // which are independent.
 TEST(DirectLight, GlossyPatchesSendTheirLastSampleWithoutBias) {
     constexpr int kEvery = 8, kSampleBatches = 1500;
-    LoadOptions lo;
-    lo.width = lo.height = 8;
-    lo.targetPatches = 600;
-    auto scene = loadScene("cornell-glossy", lo);
-    BundleOptions options;
-    PatchGeometry geometry = PatchGeometry::build(scene->patches());
-    geometry.materials = bundleMaterials(*scene, shadowMaterials(*scene, options));
-    DirectLight direct(*scene, geometry, shadowMaterials(*scene, options), 7);
+    GlossyBox box(8, 7);
+    const PatchGeometry& geometry = box.geometry;
+    const DirectLight& direct = box.direct;
     std::vector<size_t> glossy;
     for (size_t i = 0; i < geometry.size(); ++i)
         if (!geometry.materials[geometry.material[i]].diffuse) glossy.push_back(i);
@@ -149,6 +167,33 @@ TEST(DirectLight, GlossyPatchesSendTheirLastSampleWithoutBias) {
                 diff.mean, diff.stdError);
     EXPECT_LE(std::fabs(diff.mean), 4.0 * diff.stdError);
     test::expectResolves(test::Comparison{"glossy patches' direct power", mean.mean, diff.stdError}, 4.0);
+}
+
+// The batched eye estimate traces its rays together; it must give every
+// sample the single-sample estimate's bits and draw the RNG in its order.
+TEST(EyeDirect, BatchesGiveTheSingleSamplesBits) {
+    GlossyBox box(24, 5);
+    const DirectLight& direct = box.direct;
+    const ItemBuffer items = ItemBuffer::build(*box.scene, 4, 5);
+    std::vector<const ItemSample*> samples;
+    std::vector<Vec3> uLight;
+    Rng u(9);
+    for (const ItemSample& s : items.samples) {
+        samples.push_back(&s);
+        uLight.push_back({u.next1D(), u.next1D(), u.next1D()});
+    }
+    Rng batchRng(4, 4), singleRng(4, 4);
+    std::vector<Rgb> batch(samples.size());
+    direct.eyeDirect(samples, uLight, batchRng, batch);
+    int mismatches = 0, lit = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const Rgb single = direct.eyeDirect(*samples[i], uLight[i], singleRng);
+        mismatches += std::memcmp(&single, &batch[i], sizeof(Rgb)) != 0;
+        lit += !single.isBlack();
+    }
+    EXPECT_EQ(mismatches, 0);
+    EXPECT_GT(lit, int(samples.size()) / 4);
+    EXPECT_EQ(batchRng.next1D(), singleRng.next1D()) << "the batch drew the RNG differently";
 }
 
 TEST(DirectLight, LargeEmittersStayOnTheBundles) {

@@ -356,17 +356,27 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
             int y0 = task * kRowsPerTask, y1 = std::min(H, y0 + kRowsPerTask);
             Rng rng(light ? light->seed() : 0, streams::eyeDirect(uint64_t(direct.round), uint64_t(task)));
             Rng finalRng(final.seed, streams::finalGather(uint64_t(final.round), uint64_t(task)));
-            for (size_t p = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W); p < end; ++p) {
-                if (light) {
-                    Rgb Pd;
+            const size_t begin = size_t(y0) * size_t(W), end = size_t(y1) * size_t(W);
+            if (light) {
+                // The task's samples at once, so that their rays are traced in batches.
+                std::vector<const ItemSample*> samples;
+                std::vector<Vec3> uLight;
+                for (size_t p = begin; p < end; ++p)
                     for (int j = 0; j < k; ++j) {
                         const SampleVisit v = visit(directFirst, direct.round, j, p);
-                        Pd += light->eyeDirect(m_items.at(v.sample, p), eyeLightPoint(light->seed(), v.key, v.count),
-                                               rng);
+                        samples.push_back(&m_items.at(v.sample, p));
+                        uLight.push_back(eyeLightPoint(light->seed(), v.key, v.count));
                     }
+                std::vector<Rgb> L(samples.size());
+                light->eyeDirect(samples, uLight, rng, L);
+                for (size_t p = begin; p < end; ++p) {
+                    Rgb Pd;
+                    for (int j = 0; j < k; ++j) Pd += L[(p - begin) * size_t(k) + size_t(j)];
                     Pd *= invK;
                     addPixel(directSums, p, Pd);
                 }
+            }
+            for (size_t p = begin; p < end; ++p) {
                 Rgb P, C;
                 for (int j = 0; j < k; ++j) {
                     const int layer = (first + j) % S;

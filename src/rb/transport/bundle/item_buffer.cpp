@@ -18,12 +18,15 @@ int gridSide(int samplesPerPixel) {
     return k * k == samplesPerPixel ? k : 1;
 }
 
-/// The sample of pixel (x, y) at offset u of cell c of the k×k grid.
-ItemSample traceSample(const Scene& scene, int x, int y, int k, int c, Vec2 u) {
+/// The camera ray of pixel (x, y) at offset u of cell c of the k×k grid.
+Ray cameraRay(const Scene& scene, int x, int y, int k, int c, Vec2 u) {
     u = {(float(c % k) + u.x) / float(k), (float(c / k) + u.y) / float(k)};
-    Ray ray = scene.camera().generateRay({float(x) + u.x, float(y) + u.y});
+    return scene.camera().generateRay({float(x) + u.x, float(y) + u.y});
+}
+
+ItemSample toSample(const Scene& scene, const Ray& ray, const std::optional<Hit>& hit) {
     ItemSample out = {kNoPatch, {0, 0, 1}, -ray.d, {0, 0}, 0.0f};
-    if (std::optional<Hit> hit = scene.rays().intersect(ray)) {
+    if (hit) {
         out.patch = hit->patch;
         out.bary = hit->bary;
         out.normal = scene.patch(hit->patch).shadingNormal(hit->bary);
@@ -31,6 +34,18 @@ ItemSample traceSample(const Scene& scene, int x, int y, int k, int c, Vec2 u) {
     }
     return out;
 }
+
+/// The camera rays of a row's samples traced together: neighbouring pixels'
+/// rays are coherent, and Embree's packets trace them 2.4 times as fast as
+/// one at a time (bench_ray_caster) with the same hits.
+struct RowTracer {
+    std::vector<Ray> rays;
+    std::vector<std::optional<Hit>> hits;
+    void trace(const Scene& scene) {
+        hits.resize(rays.size());
+        scene.rays().intersect(rays, hits, RayCaster::Coherence::Coherent);
+    }
+};
 }  // namespace
 
 ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t seed) {
@@ -44,9 +59,11 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
     buf.strata.resize(buf.samples.size());
     const int k = gridSide(samplesPerPixel);
     tbb::parallel_for(tbb::blocked_range<int>(0, buf.height, 1), [&](const tbb::blocked_range<int>& r) {
+        RowTracer row;
         for (int y = r.begin(); y != r.end(); ++y) {
             Rng rng(seed, streams::itemBufferRow(uint64_t(y)));
             std::vector<uint32_t> stratum(static_cast<size_t>(samplesPerPixel));
+            row.rays.clear();
             for (int x = 0; x < buf.width; ++x) {
                 size_t pixel = size_t(y) * size_t(buf.width) + size_t(x);
                 // Layer s holds a random stratum of each pixel, not the same one
@@ -58,11 +75,17 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
                 for (int s = 0; s < samplesPerPixel; ++s) {
                     Vec2 u = rng.next2D();
                     const int c = k > 1 ? int(stratum[size_t(s)]) : 0;
-                    const size_t at = size_t(s) * buf.pixels() + pixel;
-                    buf.samples[at] = traceSample(scene, x, y, k, c, u);
-                    buf.strata[at] = uint8_t(c);
+                    row.rays.push_back(cameraRay(scene, x, y, k, c, u));
+                    buf.strata[size_t(s) * buf.pixels() + pixel] = uint8_t(c);
                 }
             }
+            row.trace(scene);
+            for (int x = 0; x < buf.width; ++x)
+                for (int s = 0; s < samplesPerPixel; ++s) {
+                    const size_t i = size_t(x) * size_t(samplesPerPixel) + size_t(s);
+                    const size_t at = size_t(s) * buf.pixels() + size_t(y) * size_t(buf.width) + size_t(x);
+                    buf.samples[at] = toSample(scene, row.rays[i], row.hits[i]);
+                }
         }
     }, tbb::simple_partitioner());
     return buf;
@@ -73,12 +96,14 @@ void ItemBuffer::retrace(const Scene& scene, int layer, uint64_t retrace, uint64
     const int k = gridSide(samplesPerPixel);
     const size_t first = size_t(layer) * pixels();
     tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& r) {
+        RowTracer row;
         for (int y = r.begin(); y != r.end(); ++y) {
             Rng rng(seed, streams::itemBufferRetrace(retrace, uint64_t(y)));
-            for (int x = 0; x < width; ++x) {
-                const size_t at = first + size_t(y) * size_t(width) + size_t(x);
-                samples[at] = traceSample(scene, x, y, k, strata[at], rng.next2D());
-            }
+            const size_t rowStart = first + size_t(y) * size_t(width);
+            row.rays.clear();
+            for (int x = 0; x < width; ++x) row.rays.push_back(cameraRay(scene, x, y, k, strata[rowStart + size_t(x)], rng.next2D()));
+            row.trace(scene);
+            for (int x = 0; x < width; ++x) samples[rowStart + size_t(x)] = toSample(scene, row.rays[size_t(x)], row.hits[size_t(x)]);
         }
     }, tbb::simple_partitioner());
 }
