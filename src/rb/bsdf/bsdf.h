@@ -53,6 +53,10 @@ public:
     virtual bool transmits() const { return false; }
     /// True for purely Lambertian surfaces: the bundle method's semi-iteration needs it.
     virtual bool isDiffuse() const { return false; }
+    /// True if f(-wi, -wo) = f(wi, wo) for all directions, to the bit: an
+    /// isotropic BSDF that is the same on both sides. The bundle method's
+    /// reflection then evaluates f once for the two sides of a patch.
+    virtual bool pointSymmetric() const { return false; }
     /// One line: type and parameters, for logs and `raybundle info`.
     virtual std::string describe() const = 0;
 };

@@ -65,6 +65,10 @@ public:
         return BsdfSample{wi, eval(wi, wo, mode) * (std::fabs(wi.z) / pdf), pdf};
     }
 
+    // Negating both directions negates the tangential parts of wi, wo and h
+    // alone, which D, G2 and the dot products see only as products and squares.
+    bool pointSymmetric() const override { return true; }
+
     Rgb albedo(Vec3 wo) const override { return m_table.lookup(std::fabs(wo.z)); }
     float maxAlbedo() const override { return m_table.maxValue(); }
 

@@ -35,6 +35,7 @@ public:
     Rgb albedo(Vec3) const override { return m_rho; }
     float maxAlbedo() const override { return m_rho.maxComponent(); }
     bool isDiffuse() const override { return true; }
+    bool pointSymmetric() const override { return true; }
 
     std::string describe() const override {
         std::ostringstream os;

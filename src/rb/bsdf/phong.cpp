@@ -94,6 +94,9 @@ public:
         return BsdfSample{wi, eval(wi, wo, mode) * (std::fabs(wi.z) / pdf), pdf};
     }
 
+    // cos α and the side test are sums of products of pairs of components.
+    bool pointSymmetric() const override { return true; }
+
     Rgb albedo(Vec3 wo) const override { return m_table.lookup(std::fabs(wo.z)); }
     // S_n peaks at normal incidence with S_n(1) = 1, so the bound is kd + ks.
     float maxAlbedo() const override { return (m_kd + m_ks).maxComponent(); }

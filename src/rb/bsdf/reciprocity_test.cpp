@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 namespace rb {
 namespace {
 
@@ -78,6 +80,25 @@ TEST(Reciprocity, OpaqueBsdfsAreTwoSided) {
             }
         }
     }
+}
+
+// What pointSymmetric() promises, to the bit: the bundle reflection relies on
+// it to evaluate f once for both sides of a patch and keep the images' bits.
+TEST(Reciprocity, PointSymmetricBsdfsAreSoToTheBit) {
+    int symmetric = 0;
+    for (const auto& c : test::allBsdfCases()) {
+        if (!c.bsdf->pointSymmetric()) continue;
+        ++symmetric;
+        EXPECT_FALSE(c.bsdf->transmits()) << c.name;
+        int nonzero = 0;
+        for (auto [wi, wo] : testPairs(*c.bsdf, 13)) {
+            const Rgb f = c.bsdf->eval(wi, wo), g = c.bsdf->eval(-wi, -wo);
+            ASSERT_EQ(std::memcmp(&f, &g, sizeof(Rgb)), 0) << c.name << " wi=" << wi << " wo=" << wo;
+            nonzero += !f.isBlack();
+        }
+        EXPECT_GT(nonzero, 1000) << c.name;
+    }
+    EXPECT_EQ(symmetric, 5);  // Lambert, both Phongs, both golds
 }
 
 }  // namespace

@@ -28,6 +28,7 @@ std::vector<BundleMaterial> bundleMaterials(const Scene& scene, const std::vecto
         // the global lines: their Le reaches the receivers as D (direct_light.h).
         b.transported = shadow[i] ? Rgb() : m.emission;
         b.diffuse = b.bsdf->isDiffuse();
+        b.pointSymmetric = b.bsdf->pointSymmetric();
         if (b.diffuse) b.diffuseF = b.bsdf->eval({0, 0, 1}, {0, 0, 1});
         out.push_back(b);
     }

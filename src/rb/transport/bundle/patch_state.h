@@ -24,6 +24,7 @@ struct BundleMaterial {
     /// The part of Le the bundles transport: 0 for emitters served by shadow
     /// rays (their once-reflected light is added explicitly, direct_light.h).
     Rgb transported;
+    bool pointSymmetric = false;  ///< Bsdf::pointSymmetric(): f(-wi, -wo) = f(wi, wo)
 };
 
 /// f(wi, wo) in a local frame. Opaque BSDFs are two-sided and zero across the

@@ -52,13 +52,20 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
             // Le on the front (geometric normal, local +z) side only.
             Rgb Lp = withSource && out.z > 0 ? m.transported : Rgb();
             if (direct) Lp += direct->plus[i];
-            Lp += weight * (evalBsdf(m, -in, out) * Im);
-            if (twoWay) Lp += weight * (evalBsdf(m, in, out) * Ip);
+            const Rgb fMinusIn = evalBsdf(m, -in, out);
+            Lp += weight * (fMinusIn * Im);
+            const Rgb fPlusIn = twoWay ? evalBsdf(m, in, out) : Rgb();
+            if (twoWay) Lp += weight * (fPlusIn * Ip);
             radiance.plus[i] = Lp;
             if (twoWay) {
                 Rgb Lm = withSource && out.z < 0 ? m.transported : Rgb();
                 if (direct) Lm += direct->minus[i];
-                Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
+                // Of the four values of f an opaque BSDF is nonzero in two, which
+                // a point-symmetric one has already given: f(-in, -out) = f(in, out).
+                if (m.pointSymmetric)
+                    Lm += weight * (fPlusIn * Im + fMinusIn * Ip);
+                else
+                    Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
                 radiance.minus[i] = Lm;
             } else {
                 radiance.minus[i] = Rgb();
