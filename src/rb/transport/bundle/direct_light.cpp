@@ -84,23 +84,50 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
     }
     const float invCount = average ? 1.0f / float(average->count) : 0.0f;
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
+    // A sampled patch's light point, its BSDF toward ±d and what it receives
+    // if the shadow ray gets through.
+    struct Pending {
+        size_t patch;
+        Vec3 in;
+        Rgb G, fp, fm;
+    };
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<Pending> pending;
+        std::vector<Ray> rays;
+        std::vector<uint8_t> blocked;
         for (size_t c = r.begin(); c != r.end(); ++c) {
             Rng rng(m_seed, streams::patchDirect(uint64_t(iteration), c));
             const size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
+            // The sample of patch i, whose ray was blocked or never cast when G is black.
+            const auto finish = [&](size_t i, Vec3 in, Rgb G, Rgb fp, Rgb fm, bool through) {
+                const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
+                const bool averaged = average && m.diffuse;
+                if (through && !averaged) {
+                    out.plus[i] = fp * G;
+                    out.minus[i] = fm * G;
+                }
+                if (average && !m.diffuse) {
+                    average->lastIn[i] = in;
+                    average->lastG[i] = G;
+                }
+                if (!averaged) return;
+                if (!G.isBlack()) (in.z > 0 ? average->front[i] : average->back[i]) += G;
+                sendAverage(*average, i, m.diffuseF * invCount, m_geometry.frames[i].toLocal(d).z > 0, out.plus[i],
+                            out.minus[i]);
+            };
+            pending.clear();
+            rays.clear();
             for (size_t i = lo; i < hi; ++i) {
                 out.plus[i] = out.minus[i] = Rgb();
                 const Patch& patch = m_geometry.patches[i];
                 const Frame& f = m_geometry.frames[i];
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
-                const bool averaged = average && m.diffuse;
-                const bool keepsLast = average && !m.diffuse;
                 const Vec3 out1 = f.toLocal(d);
-                if (averaged && !sampleAveraged) {
-                    sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
-                    continue;
-                }
-                if (keepsLast && !sampleAveraged) {
+                if (average && !sampleAveraged) {
+                    if (m.diffuse) {
+                        sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
+                        continue;
+                    }
                     const Rgb G = average->lastG[i];
                     if (G.isBlack()) continue;
                     const Vec3 in = average->lastIn[i];
@@ -110,28 +137,27 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 }
                 Vec3 x = patch.point(uniformTriangle(rng.next2D()));
                 EmitterConnection e = connectToEmitter(m_sampler, x, rng);
-                Rgb G;  // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
-                Vec3 in;
-                if (e.valid()) {
-                    in = f.toLocal(e.wi);
-                    Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
-                    // A kept sample counts even where f is 0 toward ±d: it serves later directions too.
-                    if ((average || !fp.isBlack() || !fm.isBlack()) &&
-                        !m_scene.rays().occluded(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n))) {
-                        G = e.Le * (std::fabs(in.z) / e.pdfW);
-                        if (!averaged) {
-                            out.plus[i] = fp * G;
-                            out.minus[i] = fm * G;
-                        }
-                    }
+                if (!e.valid()) {
+                    finish(i, Vec3(), Rgb(), Rgb(), Rgb(), false);
+                    continue;
                 }
-                if (keepsLast) {
-                    average->lastIn[i] = in;
-                    average->lastG[i] = G;
+                const Vec3 in = f.toLocal(e.wi);
+                const Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
+                // A kept or averaged sample counts even where f is 0 toward ±d: it serves later directions too.
+                if (!average && fp.isBlack() && fm.isBlack()) {
+                    finish(i, in, Rgb(), fp, fm, false);
+                    continue;
                 }
-                if (!averaged) continue;
-                if (!G.isBlack()) (in.z > 0 ? average->front[i] : average->back[i]) += G;
-                sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
+                // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
+                pending.push_back({i, in, e.Le * (std::fabs(in.z) / e.pdfW), fp, fm});
+                rays.push_back(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n));
+            }
+            // The chunk's shadow rays together: about 1.2-1.5 times as fast as one at a time (bench_ray_caster).
+            blocked.resize(rays.size());
+            m_scene.rays().occluded(rays, blocked, RayCaster::Coherence::Incoherent);
+            for (size_t j = 0; j < pending.size(); ++j) {
+                const Pending& q = pending[j];
+                finish(q.patch, q.in, blocked[j] ? Rgb() : q.G, q.fp, q.fm, !blocked[j]);
             }
         }
     }, tbb::simple_partitioner());
