@@ -213,6 +213,8 @@ Ray spawnRay(Vec3 p, Vec3 ng, Vec3 d) {
     return Ray{offsetPoint(p, ng, d), d, 0.0f, INFINITY};
 }
 
+Ray stopShortOf(const Ray& ray, float t) { return Ray{ray.o, ray.d, ray.tMin, t * (1.0f - kRayEpsilon)}; }
+
 Ray spawnRayTo(Vec3 p, Vec3 ng, Vec3 q, Vec3 nq) {
     Vec3 o = offsetPoint(p, ng, q - p);
     // The target is pulled off its own surface towards the origin's side, so

@@ -52,5 +52,8 @@ Ray spawnRay(Vec3 p, Vec3 ng, Vec3 d);
 /// nq, or nq = 0 for a point in free space such as the pinhole). tMax stops
 /// short of q's surface.
 Ray spawnRayTo(Vec3 p, Vec3 ng, Vec3 q, Vec3 nq);
+/// `ray` ending short of distance t by the same relative margin as
+/// spawnRayTo's segments: an occlusion test of what lies before a hit at t.
+Ray stopShortOf(const Ray& ray, float t);
 
 }  // namespace rb

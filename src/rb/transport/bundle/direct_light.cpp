@@ -66,6 +66,8 @@ DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, std:
     for (size_t m = 0; m < shadow.size(); ++m)
         if (!m_shadowMaterial[m]) shadow[m].emission = Rgb();
     m_sampler = EmitterSampler(scene.patches(), shadow);
+    for (uint32_t i : m_sampler.patchIndices()) m_emitterPatches.push_back(scene.patch(i));
+    m_emitterRays = std::make_unique<RayCaster>(m_emitterPatches);
     for (uint32_t material : geometry.material) m_anyNonDiffuse |= !geometry.materials[material].diffuse;
 }
 
@@ -228,17 +230,29 @@ void DirectLight::eyeDirect(std::span<const ItemSample* const> samples, std::spa
         const RayCaster& rays = m_scene.rays();
         rays.occluded(std::span<const Ray>(shadowRays, shadows), std::span<uint8_t>(blocked, shadows),
                       RayCaster::Coherence::Incoherent);
-        rays.intersect(std::span<const Ray>(bsdfRays, bsdfs), std::span<std::optional<Hit>>(hits, bsdfs),
-                       RayCaster::Coherence::Incoherent);
         for (size_t j = 0; j < shadows; ++j)
             if (!blocked[j]) out[nee[j].sample] += nee[j].value;
+        // A BSDF ray adds only where its closest hit is a shadow emitter (other
+        // surfaces' light is in the bundle part): first the emitters alone,
+        // then, for the rays that reach one, the scene before that point.
+        m_emitterRays->intersect(std::span<const Ray>(bsdfRays, bsdfs), std::span<std::optional<Hit>>(hits, bsdfs),
+                                 RayCaster::Coherence::Incoherent);
+        Rgb Le[kBatch];
+        size_t reaching = 0;
         for (size_t j = 0; j < bsdfs; ++j) {
+            if (!hits[j]) continue;
+            const uint32_t light = m_sampler.patchIndices()[hits[j]->patch];
+            Le[reaching] = m_scene.emitted(light, -bsdfRays[j].d);
+            if (Le[reaching].isBlack()) continue;  // its back
+            bsdf[reaching] = bsdf[j];
+            hits[reaching] = Hit{light, hits[j]->t, hits[j]->bary};
+            shadowRays[reaching++] = stopShortOf(bsdfRays[j], hits[j]->t);
+        }
+        rays.occluded(std::span<const Ray>(shadowRays, reaching), std::span<uint8_t>(blocked, reaching),
+                      RayCaster::Coherence::Incoherent);
+        for (size_t j = 0; j < reaching; ++j) {
+            if (blocked[j]) continue;
             const std::optional<Hit>& hit = hits[j];
-            // A BSDF ray that hits a non-shadow surface adds nothing: that light is in the bundle part.
-            if (!hit || !shadowMaterial(m_scene.patch(hit->patch).material)) continue;
-            const Vec3 wi = bsdfRays[j].d;
-            Rgb Le = m_scene.emitted(hit->patch, -wi);
-            if (Le.isBlack()) continue;
             // The density NEE has for this point, measured from the unoffset p as in
             // connectToEmitter, so the two weights of one light path sum to 1.
             const Patch& light = m_scene.patch(hit->patch);
@@ -247,7 +261,7 @@ void DirectLight::eyeDirect(std::span<const ItemSample* const> samples, std::spa
             float dist2 = lengthSquared(toP);
             float cosLight = dot(toP, light.ng) / std::sqrt(dist2);
             float pdfLight = cosLight > 0 ? m_sampler.pdfA(hit->patch) * dist2 / cosLight : 0.0f;
-            out[bsdf[j].sample] += Le * bsdf[j].value * powerHeuristic(bsdf[j].pdfW, pdfLight);
+            out[bsdf[j].sample] += Le[j] * bsdf[j].value * powerHeuristic(bsdf[j].pdfW, pdfLight);
         }
     }
 }

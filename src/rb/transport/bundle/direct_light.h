@@ -23,6 +23,7 @@
 #include "rb/sampling/mis.h"
 #include "rb/scene/emitters.h"
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -109,6 +110,11 @@ private:
     const Scene& m_scene;
     const PatchGeometry& m_geometry;
     EmitterSampler m_sampler;
+    /// The shadow emitters alone (the sampler's patches, in its order): a BSDF
+    /// ray that misses them adds nothing, so only those that reach one are
+    /// tested against the whole scene, and then for occlusion before it.
+    std::vector<Patch> m_emitterPatches;
+    std::unique_ptr<RayCaster> m_emitterRays;
     std::vector<uint8_t> m_shadowMaterial;
     uint64_t m_seed;
     bool m_anyNonDiffuse = false;  ///< some patch is not diffuse: DirectAverage keeps last samples
