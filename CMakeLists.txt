@@ -26,6 +26,16 @@ endif()
 # always compiled file by file (their file-local helpers share names).
 option(RB_UNITY_BUILD "Compile the libraries and the CLI in batches (CMake unity build)" OFF)
 option(RB_MPI "Run the chains of a render as MPI ranks under mpirun (Open MPI; docs/cluster.md)" ON)
+# Empty by default: the compiler's baseline (x86-64: SSE2), which runs on any
+# machine of the architecture. x86-64-v3 (AVX2, FMA, 2013 and later) lets our
+# own loops use 8-wide vectors and FMA; Embree picks its kernels at run time
+# either way. The images then differ from the baseline's in the last bits,
+# and the same seed gives the same image only within one setting
+# (docs/performance.md).
+set(RB_ARCH "" CACHE STRING "Instruction set for our code, passed as -march (e.g. x86-64-v3); empty: the baseline")
+if(RB_ARCH)
+  add_compile_options(-march=${RB_ARCH})
+endif()
 
 # Warnings apply to our targets only, through this interface library.
 add_library(rb_warnings INTERFACE)
