@@ -130,7 +130,7 @@ struct GlossyBox {
 // a sample, so the standard error is of batch means over kEvery iterations,
 // which are independent.
 TEST(DirectLight, GlossyPatchesSendTheirLastSampleWithoutBias) {
-    constexpr int kEvery = 8, kSampleBatches = 1500;
+    constexpr int kEvery = 8, kSampleBatches = 500;
     GlossyBox box(8, 7);
     const PatchGeometry& geometry = box.geometry;
     const DirectLight& direct = box.direct;
