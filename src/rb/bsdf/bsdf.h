@@ -19,6 +19,7 @@
 #include "rb/core/vec.h"
 
 #include <optional>
+#include <span>
 #include <string>
 
 namespace rb {
@@ -37,6 +38,11 @@ public:
 
     /// f(wi, wo) in 1/sr, no cosine.
     virtual Rgb eval(Vec3 wi, Vec3 wo, TransportMode mode = TransportMode::Radiance) const = 0;
+    /// out[k] = eval(wi[k], wo[k]) for every k, to the bit; the spans have one
+    /// size. A BSDF whose eval() is long may evaluate several pairs at once.
+    virtual void evalMany(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<Rgb> out) const {
+        for (size_t k = 0; k < out.size(); ++k) out[k] = eval(wi[k], wo[k]);
+    }
     /// Solid-angle density with which sample(wo, ...) returns wi.
     virtual float pdfW(Vec3 wi, Vec3 wo) const = 0;
     /// Draws wi for a given wo. uLobe picks among lobes (reflect/refract, diffuse/specular).

@@ -9,7 +9,11 @@
 #include "rb/bsdf/microfacet.h"
 #include "rb/core/check.h"
 
+#include <cmath>
 #include <sstream>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 namespace rb {
 namespace {
@@ -39,6 +43,16 @@ public:
         float scale = m_ggx.d(h) * m_ggx.g2(wo, wi) / (4.0f * wi.z * wo.z);
         // Mean of wo·h and wi·h (equal up to rounding): exactly reciprocal.
         return m_fresnel(0.5f * (dot(wo, h) + dot(wi, h))) * scale;
+    }
+
+    // eval() on four pairs at a time, the same operations in the same order in
+    // each lane, so the bits are eval()'s: its chain of eight divisions and
+    // three square roots is its cost, and the vector units take four at once.
+    void evalMany(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<Rgb> out) const override {
+        const size_t n = out.size();
+        size_t k = 0;
+        for (; k + 4 <= n; k += 4) evalFour(&wi[k], &wo[k], &out[k], 4);
+        if (k < n) evalFour(&wi[k], &wo[k], &out[k], n - k);
     }
 
     float pdfW(Vec3 wi, Vec3 wo) const override {
@@ -79,6 +93,49 @@ public:
     }
 
 private:
+    using F4 = float __attribute__((vector_size(16)));
+    static F4 sqrt4(F4 x) {
+#if defined(__SSE__)
+        return _mm_sqrt_ps(x);
+#else
+        for (int l = 0; l < 4; ++l) x[l] = std::sqrt(x[l]);
+        return x;
+#endif
+    }
+
+    /// eval() of `count` (1 to 4) pairs; the lanes beyond count are left out.
+    void evalFour(const Vec3* wi, const Vec3* wo, Rgb* out, size_t count) const {
+        F4 ix{}, iy{}, iz{}, ox{}, oy{}, oz{};
+        for (size_t l = 0; l < count; ++l) {
+            ix[l] = wi[l].x, iy[l] = wi[l].y, iz[l] = wi[l].z;
+            ox[l] = wo[l].x, oy[l] = wo[l].y, oz[l] = wo[l].z;
+        }
+        const auto valid = iz * oz > 0;
+        const F4 one = F4{} + 1.0f;
+        const F4 s = oz < 0 ? -one : one;  // copysign(1, wo.z) where wo.z ≠ 0, as in the valid lanes
+        iz *= s;
+        oz *= s;
+        F4 hx = ix + ox, hy = iy + oy, hz = iz + oz;
+        const F4 len = sqrt4(hx * hx + hy * hy + hz * hz);
+        hx = hx / len, hy = hy / len, hz = hz / len;
+        const float a2 = m_ggx.alpha() * m_ggx.alpha();
+        const F4 t = hz * hz * (a2 - 1.0f) + 1.0f;
+        const F4 d = a2 / (kPi * t * t);
+        const auto lambda = [&](F4 x, F4 y, F4 z) {
+            const F4 tan2 = (x * x + y * y) / (z * z);
+            return 0.5f * (sqrt4(1.0f + a2 * tan2) - 1.0f);
+        };
+        const F4 g2 = 1.0f / (1.0f + lambda(ox, oy, oz) + lambda(ix, iy, iz));
+        const F4 scale = d * g2 / (4.0f * iz * oz);
+        const F4 c = 0.5f * ((ox * hx + oy * hy + oz * hz) + (ix * hx + iy * hy + iz * hz));
+        const F4 cos2 = c * c;
+        const F4 sin2 = 1.0f - cos2;
+        F4 r[3];
+        for (int ch = 0; ch < 3; ++ch) r[ch] = m_fresnel.lanes(ch, c, cos2, sin2, sqrt4);
+        for (size_t l = 0; l < count; ++l)
+            out[l] = valid[l] ? Rgb(r[0][l], r[1][l], r[2][l]) * scale[l] : Rgb(0.0f);
+    }
+
     Rgb m_eta, m_k;
     ConductorFresnel m_fresnel;
     Ggx m_ggx;

@@ -96,6 +96,22 @@ public:
         return {r[0], r[1], r[2]};
     }
 
+    /// Channel c of operator() for a vector of cosines at once (cos2 = c²,
+    /// sin2 = 1 - c²; sqrt: the vector's square root), the same operations in
+    /// the same order as operator()'s lanes.
+    template <class F, class Sqrt> F lanes(int c, F cosThetaI, F cos2, F sin2, Sqrt sqrt) const {
+        const F t0 = m_etaMinusK2[c] - sin2;
+        const F a2PlusB2 = sqrt(t0 * t0 + m_fourEta2K2[c]);
+        const F t1 = a2PlusB2 + cos2;
+        const F half = 0.5f * (a2PlusB2 + t0);
+        const F a = sqrt(half < 0 ? F{} : half);  // std::max(half, 0)
+        const F t2 = 2.0f * cosThetaI * a;
+        const F rs = (t1 - t2) / (t1 + t2);
+        const F t3 = cos2 * a2PlusB2 + sin2 * sin2;
+        const F t4 = t2 * sin2;
+        return 0.5f * (rs + rs * (t3 - t4) / (t3 + t4));
+    }
+
 private:
     alignas(16) float m_etaMinusK2[4];
     alignas(16) float m_fourEta2K2[4];

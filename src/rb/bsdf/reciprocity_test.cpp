@@ -101,5 +101,30 @@ TEST(Reciprocity, PointSymmetricBsdfsAreSoToTheBit) {
     EXPECT_EQ(symmetric, 5);  // Lambert, both Phongs, both golds
 }
 
+// evalMany() promises eval()'s bits for every pair, in a batch of any length
+// (the conductor's evaluates four at a time and a partial four at the end).
+TEST(Reciprocity, EvalManyGivesEvalsBits) {
+    for (const auto& c : test::allBsdfCases()) {
+        std::vector<Vec3> wi, wo;
+        for (auto [i, o] : testPairs(*c.bsdf, 14)) {
+            wi.push_back(i);
+            wo.push_back(o);
+        }
+        wi.pop_back();  // no multiple of 4
+        wo.pop_back();
+        std::vector<Rgb> many(wi.size());
+        c.bsdf->evalMany(wi, wo, many);
+        int mismatches = 0, nonzero = 0;
+        for (size_t k = 0; k < wi.size(); ++k) {
+            const Rgb f = c.bsdf->eval(wi[k], wo[k]);
+            mismatches += std::memcmp(&f, &many[k], sizeof(Rgb)) != 0;
+            nonzero += !f.isBlack();
+        }
+        EXPECT_EQ(mismatches, 0) << c.name;
+        EXPECT_GT(nonzero, 1000) << c.name;
+        ASSERT_EQ(wi.size() % 4, 3u);
+    }
+}
+
 }  // namespace
 }  // namespace rb

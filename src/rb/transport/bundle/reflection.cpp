@@ -41,35 +41,75 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
     if (!withSource) direct = nullptr;
     radiance.plus.resize(n);
     radiance.minus.resize(n);
+    // A point-symmetric BSDF is nonzero in one of f(±in, out) at most (opaque),
+    // and its other two values for -out repeat these. So each such patch
+    // needs one evaluation, which a run of patches of one material makes in
+    // a batch (Bsdf::evalMany).
+    struct Pair {
+        size_t patch;
+        Vec3 in, out;
+    };
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
-            const Frame& f = geometry.frames[i];
+        std::vector<Pair> pairs;
+        std::vector<Vec3> wi, wo;
+        std::vector<Rgb> f;
+        // L(±d') from f(-in, out) and f(in, out) (and for a BSDF that is not
+        // point-symmetric, its values for -out).
+        const auto finish = [&](size_t i, Vec3 in, Vec3 out, Rgb fMinusIn, Rgb fPlusIn) {
             const BundleMaterial& m = geometry.materials[geometry.material[i]];
-            Vec3 in = f.toLocal(d);        // ωi = +d; ωi = -d is -in
-            Vec3 out = f.toLocal(dNext);   // ωo = +d'; ωo = -d' is -out
             const Rgb& Ip = incoming.plus[i];
             const Rgb& Im = incoming.minus[i];
             // Le on the front (geometric normal, local +z) side only.
             Rgb Lp = withSource && out.z > 0 ? m.transported : Rgb();
             if (direct) Lp += direct->plus[i];
-            const Rgb fMinusIn = evalBsdf(m, -in, out);
             Lp += weight * (fMinusIn * Im);
-            const Rgb fPlusIn = twoWay ? evalBsdf(m, in, out) : Rgb();
             if (twoWay) Lp += weight * (fPlusIn * Ip);
             radiance.plus[i] = Lp;
             if (twoWay) {
                 Rgb Lm = withSource && out.z < 0 ? m.transported : Rgb();
                 if (direct) Lm += direct->minus[i];
-                // Of the four values of f an opaque BSDF is nonzero in two, which
-                // a point-symmetric one has already given: f(-in, -out) = f(in, out).
                 if (m.pointSymmetric)
-                    Lm += weight * (fPlusIn * Im + fMinusIn * Ip);
+                    Lm += weight * (fPlusIn * Im + fMinusIn * Ip);  // f(-in, -out) = f(in, out)
                 else
                     Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
                 radiance.minus[i] = Lm;
             } else {
                 radiance.minus[i] = Rgb();
             }
+        };
+        pairs.clear();
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            const Frame& fr = geometry.frames[i];
+            const BundleMaterial& m = geometry.materials[geometry.material[i]];
+            const Vec3 in = fr.toLocal(d);        // ωi = +d; ωi = -d is -in
+            const Vec3 out = fr.toLocal(dNext);   // ωo = +d'; ωo = -d' is -out
+            if (m.pointSymmetric && !m.diffuse) {
+                pairs.push_back({i, in, out});
+                continue;
+            }
+            finish(i, in, out, evalBsdf(m, -in, out), twoWay ? evalBsdf(m, in, out) : Rgb());
+        }
+        // The one nonzero candidate of each pair: +in where in and out are on one side.
+        wi.resize(pairs.size());
+        wo.resize(pairs.size());
+        f.resize(pairs.size());
+        for (size_t k = 0; k < pairs.size(); ++k) {
+            wi[k] = pairs[k].in.z * pairs[k].out.z > 0 ? pairs[k].in : -pairs[k].in;
+            wo[k] = pairs[k].out;
+        }
+        for (size_t k = 0; k < pairs.size();) {
+            const uint32_t material = geometry.material[pairs[k].patch];
+            size_t end = k + 1;
+            while (end < pairs.size() && geometry.material[pairs[end].patch] == material) ++end;
+            geometry.materials[material].bsdf->evalMany(std::span(wi).subspan(k, end - k),
+                                                        std::span(wo).subspan(k, end - k),
+                                                        std::span(f).subspan(k, end - k));
+            k = end;
+        }
+        for (size_t k = 0; k < pairs.size(); ++k) {
+            const Pair& q = pairs[k];
+            const bool plus = q.in.z * q.out.z > 0;
+            finish(q.patch, q.in, q.out, plus ? Rgb(0.0f) : f[k], plus && twoWay ? f[k] : Rgb());
         }
     }, tbb::simple_partitioner());
 }
