@@ -30,6 +30,23 @@ Rgb lambertReflected(const BundleMaterial& m, float cosDEye, Rgb Iminus, Rgb Ipl
     return {};
 }
 
+/// The eye's and ±d's directions in the shading frame at the sample's point.
+struct LocalPair {
+    Vec3 in, wo;  ///< ωi = +d is in, ωi = -d is -in; wo toward the eye
+};
+LocalPair localPair(const ItemSample& s, Vec3 d) {
+    Frame f(s.normal);
+    return {f.toLocal(d), f.toLocal(s.toEye)};
+}
+
+/// P + w f(-in, wo) I(-d) [+ w f(in, wo) I(+d) two-way]: the glossy part of
+/// the Phong estimate, from f already evaluated.
+Rgb glossyReflected(Rgb P, Rgb fMinusIn, Rgb fPlusIn, Rgb Iminus, Rgb Iplus, float weight, bool twoWay) {
+    P += weight * (fMinusIn * Iminus);
+    if (twoWay) P += weight * (fPlusIn * Iplus);
+    return P;
+}
+
 void addPixel(std::vector<double>& sums, size_t p, Rgb v) {
     sums[3 * p] += double(v.r);
     sums[3 * p + 1] += double(v.g);
@@ -197,20 +214,63 @@ size_t EyeEstimator::bytes() const {
            (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t) + m_lineGathers.bytes();
 }
 
+Rgb EyeEstimator::emittedAt(const ItemSample& s, const BundleMaterial& m) const {
+    return !m.emission.isBlack() && dot(s.toEye, m_geometry.frames[s.patch].n) > 0 ? m.emission : Rgb();
+}
+
 Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const {
     const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
-    // Emission is one-sided about the geometric normal.
-    Rgb P;
-    if (!m.emission.isBlack() && dot(s.toEye, m_geometry.frames[s.patch].n) > 0) P = m.emission;
+    Rgb P = emittedAt(s, m);
     // Lambert: one dot product instead of a frame.
     if (m.diffuse) return P + lambertReflected(m, dot(s.normal, d) * s.cosEye, Iminus, Iplus, weight, twoWay);
     // BSDF in the shading frame at the exact point (Phong interpolation).
-    Frame f(s.normal);
-    Vec3 wo = f.toLocal(s.toEye);
-    Vec3 in = f.toLocal(d);
-    P += weight * (evalBsdf(m, -in, wo) * Iminus);
-    if (twoWay) P += weight * (evalBsdf(m, in, wo) * Iplus);
-    return P;
+    const LocalPair w = localPair(s, d);
+    return glossyReflected(P, evalBsdf(m, -w.in, w.wo), twoWay ? evalBsdf(m, w.in, w.wo) : Rgb(), Iminus, Iplus,
+                           weight, twoWay);
+}
+
+void EyeEstimator::phongMany(std::span<const ItemSample* const> samples, const PatchIncoming& incoming, Vec3 d,
+                             float weight, bool twoWay, std::span<Rgb> out) const {
+    RB_CHECK(samples.size() == out.size());
+    constexpr size_t kBatch = 64;
+    size_t batched[kBatch];
+    Vec3 wi[kBatch], wo[kBatch];
+    bool plus[kBatch];
+    Rgb f[kBatch];
+    for (size_t first = 0; first < samples.size(); first += kBatch) {
+        const size_t n = std::min(kBatch, samples.size() - first);
+        size_t count = 0;
+        for (size_t i = first; i < first + n; ++i) {
+            const ItemSample& s = *samples[i];
+            const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
+            if (m.diffuse || !m.pointSymmetric) {
+                out[i] = phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);
+                continue;
+            }
+            // Opaque: f(-in, wo) and f(in, wo) are nonzero only with wo on their side.
+            const LocalPair w = localPair(s, d);
+            plus[count] = w.in.z * w.wo.z > 0;
+            wi[count] = plus[count] ? w.in : -w.in;
+            wo[count] = w.wo;
+            batched[count++] = i;
+        }
+        for (size_t k = 0; k < count;) {
+            const uint32_t material = m_geometry.material[samples[batched[k]]->patch];
+            size_t end = k + 1;
+            while (end < count && m_geometry.material[samples[batched[end]]->patch] == material) ++end;
+            m_geometry.materials[material].bsdf->evalMany(std::span<const Vec3>(wi + k, end - k),
+                                                          std::span<const Vec3>(wo + k, end - k),
+                                                          std::span<Rgb>(f + k, end - k));
+            k = end;
+        }
+        for (size_t k = 0; k < count; ++k) {
+            const ItemSample& s = *samples[batched[k]];
+            const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
+            out[batched[k]] = glossyReflected(emittedAt(s, m), plus[k] ? Rgb(0.0f) : f[k],
+                                              plus[k] && twoWay ? f[k] : Rgb(), incoming.minus[s.patch],
+                                              incoming.plus[s.patch], weight, twoWay);
+        }
+    }
 }
 
 void EyeEstimator::computePatchEye(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay) {
@@ -340,12 +400,11 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
             const std::vector<uint32_t>& perPixel = m_perPixel[size_t(layer)];
             tbb::parallel_for(tbb::blocked_range<size_t>(0, perPixel.size(), 1024),
                               [&](const tbb::blocked_range<size_t>& r) {
-                for (size_t q = r.begin(); q != r.end(); ++q) {
-                    const size_t p = perPixel[q];
-                    const ItemSample& s = m_items.at(layer, p);
-                    addPixel(sums, p, invK * phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight,
-                                                   twoWay));
-                }
+                std::vector<const ItemSample*> samples;
+                for (size_t q = r.begin(); q != r.end(); ++q) samples.push_back(&m_items.at(layer, perPixel[q]));
+                std::vector<Rgb> P(samples.size());
+                phongMany(samples, incoming, d, weight, twoWay, P);
+                for (size_t q = r.begin(); q != r.end(); ++q) addPixel(sums, perPixel[q], invK * P[q - r.begin()]);
             }, tbb::simple_partitioner());
         }
         return;
@@ -376,6 +435,18 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                     addPixel(directSums, p, Pd);
                 }
             }
+            // The task's Phong estimates at once, in the order the loop below adds them.
+            std::vector<const ItemSample*> phongSamples;
+            for (size_t p = begin; p < end && !perPatch; ++p)
+                for (int j = 0; j < k; ++j) {
+                    const int layer = (first + j) % S;
+                    if (m_defer && m_slot[size_t(layer) * m_items.pixels() + p] != kNotDeferred) continue;
+                    const ItemSample& s = m_items.at(layer, p);
+                    if (s.patch != kNoPatch) phongSamples.push_back(&s);
+                }
+            std::vector<Rgb> phongValues(phongSamples.size());
+            phongMany(phongSamples, incoming, d, weight, twoWay, phongValues);
+            size_t nextPhong = 0;
             for (size_t p = begin; p < end; ++p) {
                 Rgb P, C;
                 for (int j = 0; j < k; ++j) {
@@ -385,7 +456,7 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
                     if (s.patch == kNoPatch) {
                         P += m_scene.environment();
                     } else if (!perPatch) {
-                        P += phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);
+                        P += phongValues[nextPhong++];
                     } else {
                         const Rgb* c = &m_cornerEye[3 * size_t(s.patch)];
                         P += c[0] * (1 - s.bary.x - s.bary.y) + c[1] * s.bary.x + c[2] * s.bary.y;

@@ -126,6 +126,14 @@ private:
     /// Le + w Σ f I at the sample's point, from the incoming radiance I(ωi = -d)
     /// and I(ωi = +d) there (both already weighted by |cos|).
     Rgb phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const;
+    /// out[i] = phong(*samples[i], I of its patch) to the bit (samples on a
+    /// patch, none leaving the scene), with the f of
+    /// the samples on opaque point-symmetric BSDFs (the one of f(±in, wo) that
+    /// can be nonzero) evaluated in batches by material (Bsdf::evalMany).
+    void phongMany(std::span<const ItemSample* const> samples, const PatchIncoming& incoming, Vec3 d, float weight,
+                   bool twoWay, std::span<Rgb> out) const;
+    /// The Le the eye sees at the sample: one-sided about the geometric normal.
+    Rgb emittedAt(const ItemSample& s, const BundleMaterial& m) const;
     void computePatchEye(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay);
     void buildCornerNeighbours();
     /// Which patches may be deferred, and whether deferring pays (m_defer).
