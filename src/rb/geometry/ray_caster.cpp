@@ -161,6 +161,10 @@ std::optional<Hit> RayCaster::intersect(const Ray& ray) const {
 
 void RayCaster::intersect(std::span<const Ray> rays, std::span<std::optional<Hit>> hits, Coherence coherence) const {
     RB_CHECK(rays.size() == hits.size());
+    if (rays.size() == 1) {  // the same hit without a stream's set-up
+        hits[0] = intersect(rays[0]);
+        return;
+    }
     RTCIntersectContext context = contextFor(coherence);
     alignas(16) RTCRayHit stream[kStream];
     for (size_t first = 0; first < rays.size(); first += kStream) {
@@ -187,6 +191,10 @@ void RayCaster::intersect(std::span<const Ray> rays, std::span<std::optional<Hit
 
 void RayCaster::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, Coherence coherence) const {
     RB_CHECK(rays.size() == blocked.size());
+    if (rays.size() == 1) {
+        blocked[0] = occluded(rays[0]);
+        return;
+    }
     RTCIntersectContext context = contextFor(coherence);
     alignas(16) RTCRay stream[kStream];
     for (size_t first = 0; first < rays.size(); first += kStream) {

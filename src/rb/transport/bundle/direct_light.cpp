@@ -168,15 +168,20 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
 Rgb DirectLight::eyeDirect(const ItemSample& s, Vec3 uLight, Rng& rng) const {
     const ItemSample* one = &s;
     Rgb L;
-    eyeDirect(std::span<const ItemSample* const>(&one, 1), std::span<const Vec3>(&uLight, 1), rng,
-              std::span<Rgb>(&L, 1));
+    eyeDirectInBatches<1>(std::span<const ItemSample* const>(&one, 1), std::span<const Vec3>(&uLight, 1), rng,
+                          std::span<Rgb>(&L, 1));
     return L;
 }
 
 void DirectLight::eyeDirect(std::span<const ItemSample* const> samples, std::span<const Vec3> uLight, Rng& rng,
                             std::span<Rgb> out) const {
+    eyeDirectInBatches<64>(samples, uLight, rng, out);
+}
+
+template <size_t kBatch>
+void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples, std::span<const Vec3> uLight,
+                                     Rng& rng, std::span<Rgb> out) const {
     RB_CHECK(samples.size() == uLight.size() && samples.size() == out.size());
-    constexpr size_t kBatch = 64;
     // What a sample's rays add if they get through: the NEE term, and the BSDF
     // sample's weight and density with the point it leaves from.
     struct Pending {

@@ -107,6 +107,13 @@ public:
     uint64_t seed() const { return m_seed; }
 
 private:
+    /// eyeDirect() of up to kBatch samples at a time: its stack arrays are
+    /// kBatch long, so that the single-sample call (the final gather's, at
+    /// every vertex) does not set up a batch's worth of them.
+    template <size_t kBatch>
+    void eyeDirectInBatches(std::span<const ItemSample* const> samples, std::span<const Vec3> uLight, Rng& rng,
+                            std::span<Rgb> out) const;
+
     const Scene& m_scene;
     const PatchGeometry& m_geometry;
     EmitterSampler m_sampler;
