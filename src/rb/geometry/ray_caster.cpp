@@ -94,12 +94,29 @@ RTCRay toRtcRay(const Ray& ray) {
     return r;
 }
 
+/// A closest-hit query of `ray`, no hit yet.
+RTCRayHit toRtcRayHit(const Ray& ray) {
+    RTCRayHit rayHit{};
+    rayHit.ray = toRtcRay(ray);
+    rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rayHit;
+}
+
 }  // namespace
 
 struct RayCaster::Impl {
     DeviceHandle device;
     SceneHandle scene{device.device};
     size_t patchCount = 0;
+
+    std::optional<Hit> hitOf(const RTCRayHit& h) const {
+        if (h.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+        RB_CHECK(h.hit.primID < patchCount);
+        // Embree's hit point is (1-u-v) p0 + u p1 + v p2, which is Patch::point's (b1, b2).
+        return Hit{h.hit.primID, h.ray.tfar, Vec2(h.hit.u, h.hit.v)};
+    }
 };
 
 RayCaster::RayCaster(std::span<const Patch> patches) : m_impl(std::make_unique<Impl>()) {
@@ -147,16 +164,9 @@ std::optional<Hit> RayCaster::intersect(const Ray& ray) const {
     // committed scene share no mutable state.
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rayHit{};
-    rayHit.ray = toRtcRay(ray);
-    rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rayHit.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rayHit = toRtcRayHit(ray);
     rtcIntersect1(m_impl->scene.scene, &context, &rayHit);
-    if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    RB_CHECK(rayHit.hit.primID < m_impl->patchCount);
-    // Embree's hit point is (1-u-v) p0 + u p1 + v p2, which is Patch::point's (b1, b2).
-    return Hit{rayHit.hit.primID, rayHit.ray.tfar, Vec2(rayHit.hit.u, rayHit.hit.v)};
+    return m_impl->hitOf(rayHit);
 }
 
 void RayCaster::intersect(std::span<const Ray> rays, std::span<std::optional<Hit>> hits, Coherence coherence) const {
@@ -169,23 +179,9 @@ void RayCaster::intersect(std::span<const Ray> rays, std::span<std::optional<Hit
     alignas(16) RTCRayHit stream[kStream];
     for (size_t first = 0; first < rays.size(); first += kStream) {
         const size_t n = std::min(kStream, rays.size() - first);
-        for (size_t i = 0; i < n; ++i) {
-            stream[i] = RTCRayHit{};
-            stream[i].ray = toRtcRay(rays[first + i]);
-            stream[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            stream[i].hit.primID = RTC_INVALID_GEOMETRY_ID;
-            stream[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        }
+        for (size_t i = 0; i < n; ++i) stream[i] = toRtcRayHit(rays[first + i]);
         rtcIntersect1M(m_impl->scene.scene, &context, stream, unsigned(n), sizeof(RTCRayHit));
-        for (size_t i = 0; i < n; ++i) {
-            const RTCRayHit& h = stream[i];
-            if (h.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-                hits[first + i].reset();
-                continue;
-            }
-            RB_CHECK(h.hit.primID < m_impl->patchCount);
-            hits[first + i] = Hit{h.hit.primID, h.ray.tfar, Vec2(h.hit.u, h.hit.v)};
-        }
+        for (size_t i = 0; i < n; ++i) hits[first + i] = m_impl->hitOf(stream[i]);
     }
 }
 

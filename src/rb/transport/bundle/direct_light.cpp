@@ -92,6 +92,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
         size_t patch;
         Vec3 in;
         Rgb G, fp, fm;
+        bool plusFront;  ///< +d leaves from the patch's front
     };
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         std::vector<Pending> pending;
@@ -101,7 +102,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
             Rng rng(m_seed, streams::patchDirect(uint64_t(iteration), c));
             const size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
             // The sample of patch i, whose ray was blocked or never cast when G is black.
-            const auto finish = [&](size_t i, Vec3 in, Rgb G, Rgb fp, Rgb fm, bool through) {
+            const auto finish = [&](size_t i, Vec3 in, Rgb G, Rgb fp, Rgb fm, bool through, bool plusFront) {
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
                 const bool averaged = average && m.diffuse;
                 if (through && !averaged) {
@@ -114,8 +115,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 }
                 if (!averaged) return;
                 if (!G.isBlack()) (in.z > 0 ? average->front[i] : average->back[i]) += G;
-                sendAverage(*average, i, m.diffuseF * invCount, m_geometry.frames[i].toLocal(d).z > 0, out.plus[i],
-                            out.minus[i]);
+                sendAverage(*average, i, m.diffuseF * invCount, plusFront, out.plus[i], out.minus[i]);
             };
             pending.clear();
             rays.clear();
@@ -140,18 +140,18 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 Vec3 x = patch.point(uniformTriangle(rng.next2D()));
                 EmitterConnection e = connectToEmitter(m_sampler, x, rng);
                 if (!e.valid()) {
-                    finish(i, Vec3(), Rgb(), Rgb(), Rgb(), false);
+                    finish(i, Vec3(), Rgb(), Rgb(), Rgb(), false, out1.z > 0);
                     continue;
                 }
                 const Vec3 in = f.toLocal(e.wi);
                 const Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
                 // A kept or averaged sample counts even where f is 0 toward ±d: it serves later directions too.
                 if (!average && fp.isBlack() && fm.isBlack()) {
-                    finish(i, in, Rgb(), fp, fm, false);
+                    finish(i, in, Rgb(), fp, fm, false, out1.z > 0);
                     continue;
                 }
                 // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
-                pending.push_back({i, in, e.Le * (std::fabs(in.z) / e.pdfW), fp, fm});
+                pending.push_back({i, in, e.Le * (std::fabs(in.z) / e.pdfW), fp, fm, out1.z > 0});
                 rays.push_back(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n));
             }
             // The chunk's shadow rays together: about 1.2-1.5 times as fast as one at a time (bench_ray_caster).
@@ -159,7 +159,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
             m_scene.rays().occluded(rays, blocked, RayCaster::Coherence::Incoherent);
             for (size_t j = 0; j < pending.size(); ++j) {
                 const Pending& q = pending[j];
-                finish(q.patch, q.in, blocked[j] ? Rgb() : q.G, q.fp, q.fm, !blocked[j]);
+                finish(q.patch, q.in, blocked[j] ? Rgb() : q.G, q.fp, q.fm, !blocked[j], q.plusFront);
             }
         }
     }, tbb::simple_partitioner());

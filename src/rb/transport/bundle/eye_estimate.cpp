@@ -235,7 +235,7 @@ void EyeEstimator::phongMany(std::span<const ItemSample* const> samples, const P
     constexpr size_t kBatch = 64;
     size_t batched[kBatch];
     Vec3 wi[kBatch], wo[kBatch];
-    bool plus[kBatch];
+    OneSided side[kBatch];
     Rgb f[kBatch];
     for (size_t first = 0; first < samples.size(); first += kBatch) {
         const size_t n = std::min(kBatch, samples.size() - first);
@@ -247,28 +247,19 @@ void EyeEstimator::phongMany(std::span<const ItemSample* const> samples, const P
                 out[i] = phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);
                 continue;
             }
-            // Opaque: f(-in, wo) and f(in, wo) are nonzero only with wo on their side.
             const LocalPair w = localPair(s, d);
-            plus[count] = w.in.z * w.wo.z > 0;
-            wi[count] = plus[count] ? w.in : -w.in;
+            side[count] = oneSided(w.in, w.wo);
+            wi[count] = side[count].wi;
             wo[count] = w.wo;
             batched[count++] = i;
         }
-        for (size_t k = 0; k < count;) {
-            const uint32_t material = m_geometry.material[samples[batched[k]]->patch];
-            size_t end = k + 1;
-            while (end < count && m_geometry.material[samples[batched[end]]->patch] == material) ++end;
-            m_geometry.materials[material].bsdf->evalMany(std::span<const Vec3>(wi + k, end - k),
-                                                          std::span<const Vec3>(wo + k, end - k),
-                                                          std::span<Rgb>(f + k, end - k));
-            k = end;
-        }
+        evalInRuns(m_geometry.materials, [&](size_t k) { return m_geometry.material[samples[batched[k]]->patch]; },
+                   std::span<const Vec3>(wi, count), std::span<const Vec3>(wo, count), std::span<Rgb>(f, count));
         for (size_t k = 0; k < count; ++k) {
             const ItemSample& s = *samples[batched[k]];
             const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
-            out[batched[k]] = glossyReflected(emittedAt(s, m), plus[k] ? Rgb(0.0f) : f[k],
-                                              plus[k] && twoWay ? f[k] : Rgb(), incoming.minus[s.patch],
-                                              incoming.plus[s.patch], weight, twoWay);
+            out[batched[k]] = glossyReflected(emittedAt(s, m), side[k].minusIn(f[k]), side[k].plusIn(f[k]),
+                                              incoming.minus[s.patch], incoming.plus[s.patch], weight, twoWay);
         }
     }
 }

@@ -34,6 +34,35 @@ inline Rgb evalBsdf(const BundleMaterial& m, Vec3 wi, Vec3 wo) {
     return m.bsdf->eval(wi, wo, TransportMode::Radiance);
 }
 
+/// An opaque point-symmetric BSDF (Bsdf::pointSymmetric) is nonzero in at
+/// most one of f(-in, wo) and f(in, wo): the one whose wi lies on wo's side.
+struct OneSided {
+    Vec3 wi;    ///< in or -in
+    bool plus;  ///< wi = in
+    /// f(-in, wo) and f(in, wo) from f = f(wi, wo), the other one 0 as eval() gives it.
+    Rgb minusIn(Rgb f) const { return plus ? Rgb(0.0f) : f; }
+    Rgb plusIn(Rgb f) const { return plus ? f : Rgb(0.0f); }
+};
+inline OneSided oneSided(Vec3 in, Vec3 wo) {
+    const bool plus = in.z * wo.z > 0;
+    return {plus ? in : -in, plus};
+}
+
+/// out[k] = f of materials[materialOf(k)] at (wi[k], wo[k]) for every k, each
+/// run of consecutive pairs of one material as one Bsdf::evalMany call (the
+/// same bits as one eval() per pair).
+template <class MaterialOf>
+void evalInRuns(const std::vector<BundleMaterial>& materials, MaterialOf materialOf, std::span<const Vec3> wi,
+                std::span<const Vec3> wo, std::span<Rgb> out) {
+    for (size_t k = 0; k < out.size();) {
+        const uint32_t material = materialOf(k);
+        size_t end = k + 1;
+        while (end < out.size() && materialOf(end) == material) ++end;
+        materials[material].bsdf->evalMany(wi.subspan(k, end - k), wo.subspan(k, end - k), out.subspan(k, end - k));
+        k = end;
+    }
+}
+
 /// Static per-patch data, built once.
 struct PatchGeometry {
     std::span<const Patch> patches;

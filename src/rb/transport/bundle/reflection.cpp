@@ -48,6 +48,7 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
     struct Pair {
         size_t patch;
         Vec3 in, out;
+        OneSided side;
     };
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
         std::vector<Pair> pairs;
@@ -84,32 +85,23 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
             const Vec3 in = fr.toLocal(d);        // ωi = +d; ωi = -d is -in
             const Vec3 out = fr.toLocal(dNext);   // ωo = +d'; ωo = -d' is -out
             if (m.pointSymmetric && !m.diffuse) {
-                pairs.push_back({i, in, out});
+                pairs.push_back({i, in, out, oneSided(in, out)});
                 continue;
             }
             finish(i, in, out, evalBsdf(m, -in, out), twoWay ? evalBsdf(m, in, out) : Rgb());
         }
-        // The one nonzero candidate of each pair: +in where in and out are on one side.
         wi.resize(pairs.size());
         wo.resize(pairs.size());
         f.resize(pairs.size());
         for (size_t k = 0; k < pairs.size(); ++k) {
-            wi[k] = pairs[k].in.z * pairs[k].out.z > 0 ? pairs[k].in : -pairs[k].in;
+            wi[k] = pairs[k].side.wi;
             wo[k] = pairs[k].out;
         }
-        for (size_t k = 0; k < pairs.size();) {
-            const uint32_t material = geometry.material[pairs[k].patch];
-            size_t end = k + 1;
-            while (end < pairs.size() && geometry.material[pairs[end].patch] == material) ++end;
-            geometry.materials[material].bsdf->evalMany(std::span(wi).subspan(k, end - k),
-                                                        std::span(wo).subspan(k, end - k),
-                                                        std::span(f).subspan(k, end - k));
-            k = end;
-        }
+        evalInRuns(geometry.materials, [&](size_t k) { return geometry.material[pairs[k].patch]; },
+                   std::span<const Vec3>(wi), std::span<const Vec3>(wo), std::span<Rgb>(f));
         for (size_t k = 0; k < pairs.size(); ++k) {
             const Pair& q = pairs[k];
-            const bool plus = q.in.z * q.out.z > 0;
-            finish(q.patch, q.in, q.out, plus ? Rgb(0.0f) : f[k], plus && twoWay ? f[k] : Rgb());
+            finish(q.patch, q.in, q.out, q.side.minusIn(f[k]), q.side.plusIn(f[k]));
         }
     }, tbb::simple_partitioner());
 }
