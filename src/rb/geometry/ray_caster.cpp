@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 
@@ -128,27 +129,25 @@ RayCaster::RayCaster(std::span<const Patch> patches) : m_impl(std::make_unique<I
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
 
     if (!patches.empty()) {
-        RB_CHECK(patches.size() <= size_t(0xFFFFFFFEu) / 3);
+        RB_CHECK(patches.size() <= size_t(0xFFFFFFF0u) / 8);
         RTCGeometry geom = rtcNewGeometry(m_impl->device.device, RTC_GEOMETRY_TYPE_TRIANGLE);
         RB_CHECK(geom != nullptr);
         rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
-        // Unshared vertices (3 per patch): patches are independent finite elements,
-        // and primID == patch index needs no lookup table. Embree pads new vertex
-        // buffers itself for its 16-byte loads.
-        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * patches.size()));
+        // The patches' own vertices are Embree's vertex buffer, read in place:
+        // patch i's p[k] is float3 number 8i + k of the array at a 12-byte
+        // stride (a Patch is eight float3 long), and patch i is triangle
+        // (8i, 8i+1, 8i+2), so primID == patch index. The buffer ends at the
+        // last patch's p[2], whose 16-byte load stays inside that patch
+        // [Embree 3 API, rtcSetSharedGeometryBuffer].
+        static_assert(sizeof(Patch) == 8 * sizeof(Vec3) && offsetof(Patch, p) == 0);
+        constexpr size_t kStride = sizeof(Patch) / sizeof(Vec3);
+        rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, patches.data(), 0,
+                                   sizeof(Vec3), kStride * (patches.size() - 1) + 3);
         auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
             geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), patches.size()));
-        RB_CHECK(vertices != nullptr && indices != nullptr);
-        for (size_t i = 0; i < patches.size(); ++i) {
-            for (int k = 0; k < 3; ++k) {
-                size_t v = 3 * i + size_t(k);
-                vertices[3 * v + 0] = patches[i].p[k].x;
-                vertices[3 * v + 1] = patches[i].p[k].y;
-                vertices[3 * v + 2] = patches[i].p[k].z;
-                indices[v] = uint32_t(v);
-            }
-        }
+        RB_CHECK(indices != nullptr);
+        for (size_t i = 0; i < patches.size(); ++i)
+            for (int k = 0; k < 3; ++k) indices[3 * i + size_t(k)] = uint32_t(kStride * i + size_t(k));
         rtcCommitGeometry(geom);
         rtcAttachGeometry(scene, geom);
         // The scene holds its own reference.

@@ -19,7 +19,8 @@ struct Hit {
 
 class RayCaster {
 public:
-    /// Builds the BVH; the patch array must outlive the caster.
+    /// Builds the BVH; the patch array must outlive the caster and stay as it is:
+    /// Embree reads its vertices in place.
     explicit RayCaster(std::span<const Patch> patches);
     ~RayCaster();
     RayCaster(const RayCaster&) = delete;
