@@ -43,10 +43,10 @@ struct LoadOptions {
     std::function<std::string(const SceneSize&)> memoryCheck;
 };
 
-/// What a built scene holds per patch: the Patch (96 B), Embree's buffers and
-/// BVH and the emitter tables; measured as about 230 B at 2M patches
-/// (docs/reliability.md), rounded up.
-inline constexpr double kSceneBytesPerPatch = 256;
+/// What a built scene holds per patch: the Patch (96 B), Embree's index
+/// buffer and BVH (it reads the vertices in the Patch) and the emitter tables;
+/// measured as about 202 B at 2M patches (docs/reliability.md), rounded up.
+inline constexpr double kSceneBytesPerPatch = 224;
 
 std::unique_ptr<Scene> loadScene(const std::string& nameOrPath, const LoadOptions& options = {});
 

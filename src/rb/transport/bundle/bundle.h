@@ -267,9 +267,10 @@ inline constexpr double kBundleMaxEdgeFraction = 1.0 / 16.0;
 /// (contact_split.h; a patch average would mix a buried part in).
 void prepareBundleScene(LoadOptions& options, bool edgeFractionGiven = false);
 
-/// What the method keeps per patch: radiance L, incoming I and direct D for
-/// ±d, the direct light's running average, the frame, area and material.
-inline constexpr double kBundleBytesPerPatch = 176;
+/// What the method keeps per patch: radiance L and incoming I for ±d (the
+/// direct light D is computed into L), the direct light's running average, the
+/// normal, area and material, and per-iteration tables (patch_state.h).
+inline constexpr double kBundleBytesPerPatch = 128;
 
 /// The memory a render of a scene of `size` will take, the scene's own
 /// included (patch state, item buffer, image, visibility map), before anything

@@ -97,12 +97,10 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     if (options.patchDirectEvery < 1)
         throw ParameterError("patch-direct-every", "must be >= 1, got " + std::to_string(options.patchDirectEvery));
     // L_0 = Le (transported part, plus the direct light D), known along the
-    // first pair ±d_1 only.
+    // first pair ±d_1 only: the reflection of m_I, still black.
     m_d = uniformSphere(m_directions->next2D());
-    PatchIncoming none;
-    none.resize(n);
-    if (m_direct) m_direct->patchDirect(m_d, 0, m_D, directAverage());
-    reflect(m_geometry, none, m_d, m_d, m_weight, m_options.twoWay, m_L, m_direct ? &m_D : nullptr);
+    if (m_direct) m_direct->patchDirect(m_d, 0, m_L, directAverage());
+    reflect(m_geometry, m_I, m_d, m_d, m_weight, m_options.twoWay, m_L, m_direct ? &m_L : nullptr);
 }
 
 MapFrame BundleIteration::nextMapFrame(int resolution) {
@@ -177,16 +175,18 @@ void BundleIteration::step(bool estimateImage) {
 
     // 3. Next direction, a fresh direct-light estimate toward it, then reflect into it.
     // The source Le + D enters every iteration, or with D-step where the next walk starts.
+    // D is written into L, whose values along ±d nothing reads any more, and
+    // the reflection adds to it: no plane of its own (docs/performance.md, memory).
     Vec3 next = uniformSphere(m_directions->next2D());
     const bool withSource = (m_iterations + 1) % D == 0;
     if (m_direct && withSource) {
         auto t2 = Clock::now();
         const bool sampleAveraged = (m_iterations + 1) % (int64_t(D) * m_options.patchDirectEvery) == 0;
-        m_direct->patchDirect(next, m_iterations + 1, m_D, directAverage(), sampleAveraged);
+        m_direct->patchDirect(next, m_iterations + 1, m_L, directAverage(), sampleAveraged);
         m_times.direct += secondsSince(t2);
     }
     auto t1 = Clock::now();
-    const PatchRadiance* direct = m_direct ? &m_D : nullptr;
+    const PatchRadiance* direct = m_direct ? &m_L : nullptr;
     if (m_options.scheme == BundleOptions::Scheme::Semi) {
         // α_n = 1/n over the estimated iterations; 1 (normal iteration) during burn-in.
         const float alpha = estimateImage ? 1.0f / float(m_bundleSum.count) : 1.0f;
@@ -206,8 +206,6 @@ void BundleIteration::saveState(StateWriter& out) const {
     out.values("L.minus", m_L.minus);
     out.values("I.plus", m_I.plus);
     out.values("I.minus", m_I.minus);
-    out.values("D.plus", m_D.plus);
-    out.values("D.minus", m_D.minus);
     out.values("direct-average.front", m_directAverage.front);
     out.values("direct-average.back", m_directAverage.back);
     out.value("direct-average.count", m_directAverage.count);
@@ -238,10 +236,8 @@ void BundleIteration::loadState(StateReader& in) {
     in.values("L.minus", m_L.minus);
     in.values("I.plus", m_I.plus);
     in.values("I.minus", m_I.minus);
-    // D and the direct average have the patch count with shadow rays (the
-    // constructor's first patchDirect sized them), none without.
-    in.values("D.plus", m_D.plus);
-    in.values("D.minus", m_D.minus);
+    // The direct average has the patch count with shadow rays (the
+    // constructor's first patchDirect sized it), none without.
     in.values("direct-average.front", m_directAverage.front);
     in.values("direct-average.back", m_directAverage.back);
     m_directAverage.count = in.value<int64_t>("direct-average.count");
@@ -313,13 +309,12 @@ std::vector<double> BundleIteration::limitWeights() const {
 double BundleIteration::bytesPerPatch() const {
     size_t n = m_geometry.size();
     if (n == 0) return 0;
-    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
-                    m_D.plus.capacity() + m_D.minus.capacity() + m_average.front.capacity() +
+    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() + m_average.front.capacity() +
                     m_average.back.capacity() + m_directAverage.front.capacity() +
                     m_directAverage.back.capacity() + m_directAverage.lastG.capacity()) *
                    sizeof(Rgb);
     bytes += m_directAverage.lastIn.capacity() * sizeof(Vec3);
-    bytes += m_geometry.frames.capacity() * sizeof(Frame) + m_geometry.invArea.capacity() * sizeof(float) +
+    bytes += m_geometry.normals.capacity() * sizeof(Vec3) + m_geometry.invArea.capacity() * sizeof(float) +
              m_geometry.material.capacity() * sizeof(uint32_t);
     return double(bytes) / double(n);
 }

@@ -109,7 +109,6 @@ private:
     std::unique_ptr<VisibilityEngine> m_engine;
     EyeEstimator m_eye;
     std::unique_ptr<DirectLight> m_direct;  ///< null unless some emitter is served by shadow rays
-    PatchRadiance m_D;                      ///< D_i(±d) of the current pair
     DirectAverage m_directAverage;          ///< BundleOptions::averageDirect
     IndirectAverage m_indirect;             ///< BundleOptions::finalGather: Ē per patch side
     std::unique_ptr<FinalGather> m_finalGather;

@@ -122,7 +122,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
             for (size_t i = lo; i < hi; ++i) {
                 out.plus[i] = out.minus[i] = Rgb();
                 const Patch& patch = m_geometry.patches[i];
-                const Frame& f = m_geometry.frames[i];
+                const Frame f = m_geometry.frame(i);
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
                 const Vec3 out1 = f.toLocal(d);
                 if (average && !sampleAveraged) {

@@ -11,6 +11,7 @@
 #include "rb/transport/bundle/bundle_test_util.h"
 #include "rb/transport/bundle/direct_light.h"
 #include "rb/transport/bundle/eye_estimate.h"
+#include "rb/transport/bundle/reflection.h"
 #include "rb/sampling/warp.h"
 #include "rb/transport/path_tracer/path_tracer.h"
 
@@ -167,6 +168,39 @@ TEST(DirectLight, GlossyPatchesSendTheirLastSampleWithoutBias) {
                 diff.mean, diff.stdError);
     EXPECT_LE(std::fabs(diff.mean), 4.0 * diff.stdError);
     test::expectResolves(test::Comparison{"glossy patches' direct power", mean.mean, diff.stdError}, 4.0);
+}
+
+// BundleIteration computes the patches' D into L itself and the reflection
+// adds to it (reflect's `direct` may be &radiance). That must give the bits
+// of a D kept apart, for the glossy patches' deferred batch as well; a
+// reflection that cleared or wrote L before reading D would lose the light.
+TEST(DirectLight, ReflectionAddsDComputedIntoTheRadianceItself) {
+    GlossyBox box(8, 11);
+    const size_t n = box.geometry.size();
+    Rng rng(5);
+    PatchIncoming incoming;
+    incoming.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        incoming.plus[i] = Rgb(rng.next1D(), rng.next1D(), rng.next1D());
+        incoming.minus[i] = Rgb(rng.next1D(), rng.next1D(), rng.next1D());
+    }
+    const Vec3 d = uniformSphere(rng.next2D()), dNext = uniformSphere(rng.next2D());
+    for (bool twoWay : {true, false}) {
+        DirectAverage apartAverage, inPlaceAverage;
+        PatchRadiance D, apart, inPlace;
+        box.direct.patchDirect(dNext, 1, D, &apartAverage);
+        box.direct.patchDirect(dNext, 1, inPlace, &inPlaceAverage);
+        reflect(box.geometry, incoming, d, dNext, transferWeight(twoWay), twoWay, apart, &D);
+        reflect(box.geometry, incoming, d, dNext, transferWeight(twoWay), twoWay, inPlace, &inPlace);
+        size_t lit = 0, differ = 0;
+        for (size_t i = 0; i < n; ++i) {
+            lit += !D.plus[i].isBlack();
+            differ += std::memcmp(&apart.plus[i], &inPlace.plus[i], sizeof(Rgb)) != 0 ||
+                      std::memcmp(&apart.minus[i], &inPlace.minus[i], sizeof(Rgb)) != 0;
+        }
+        EXPECT_GT(lit, n / 4) << "twoWay " << twoWay;
+        EXPECT_EQ(differ, 0u) << "twoWay " << twoWay;
+    }
 }
 
 // The batched eye estimate traces its rays together; it must give every

@@ -159,7 +159,7 @@ TEST(Engines, ExactGivesTheSameBitsInStretchesAsAtOnce) {
         std::vector<PointGathers::Point> points;
         for (int k = 0; k < 400; ++k) {
             const size_t i = size_t(rng.next1D() * float(s.patches.size() - 1));
-            points.push_back({s.patches[i].point({0.3f * rng.next1D(), 0.3f * rng.next1D()}), s.geometry.frames[i].n});
+            points.push_back({s.patches[i].point({0.3f * rng.next1D(), 0.3f * rng.next1D()}), s.geometry.normals[i]});
         }
         for (float radius : {0.5f, 2.5f}) {
             GatherLines g{map, s.geometry, s.radiance, Rgb(0.7f), radius};

@@ -118,7 +118,7 @@ void EyeEstimator::classify(int layer) {
         } else if (const int8_t code = m_patchSide[s.patch]; code & kDeferrable) {
             const bool emits = !m_geometry.materials[m_geometry.material[s.patch]].emission.isBlack();
             const bool side = s.cosEye != 0 && (s.cosEye > 0) == ((code & kPositiveSide) != 0);
-            const bool front = !emits || (dot(s.toEye, m_geometry.frames[s.patch].n) > 0) == ((code & kFront) != 0);
+            const bool front = !emits || (dot(s.toEye, m_geometry.normals[s.patch]) > 0) == ((code & kFront) != 0);
             if (side && front) slot = s.patch + 1;
         }
         m_slot[first + p] = slot;
@@ -215,7 +215,7 @@ size_t EyeEstimator::bytes() const {
 }
 
 Rgb EyeEstimator::emittedAt(const ItemSample& s, const BundleMaterial& m) const {
-    return !m.emission.isBlack() && dot(s.toEye, m_geometry.frames[s.patch].n) > 0 ? m.emission : Rgb();
+    return !m.emission.isBlack() && dot(s.toEye, m_geometry.normals[s.patch]) > 0 ? m.emission : Rgb();
 }
 
 Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const {
@@ -271,7 +271,7 @@ void EyeEstimator::computePatchEye(const PatchIncoming& incoming, Vec3 d, float 
     const Vec3 eye = m_scene.camera().position();
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
-            const Frame& f = m_geometry.frames[i];
+            const Frame f = m_geometry.frame(i);
             const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
             Vec3 toEye = normalize(eye - m_geometry.patches[i].centroid());
             Vec3 wo = f.toLocal(toEye), in = f.toLocal(d);
@@ -346,7 +346,7 @@ LineVisitor* EyeEstimator::beginLineGather(const EyeGatherPass& gather) {
                 points[p * size_t(k) + size_t(j)] =
                     s.patch == kNoPatch ? PointGathers::Point()
                                         : PointGathers::Point{m_geometry.patches[s.patch].point(s.bary),
-                                                              m_geometry.frames[s.patch].n};
+                                                              m_geometry.normals[s.patch]};
             }
     });
     m_lineGathers.begin(*gather.lines);

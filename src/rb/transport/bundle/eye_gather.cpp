@@ -41,7 +41,7 @@ LineSample sampleLine(const LineIndex& lines, const GatherLines& g, int px, int 
     for (size_t k = 0; k < hits.size(); ++k) {
         double gap = std::fabs(double(hits[k].depth) - crossing);
         if (gap > best) continue;
-        if (dot(g.geometry.frames[hits[k].patch].n, ng) < kSameSurfaceCos) continue;
+        if (dot(g.geometry.normals[hits[k].patch], ng) < kSameSurfaceCos) continue;
         best = gap;
         own = k;
     }

@@ -64,7 +64,7 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
         PointGathers gathers;
         std::vector<PointGathers::Point>& points = gathers.points(50);
         for (PointGathers::Point& p : points)
-            p = {Vec3(-0.9f + 1.8f * rng.next1D(), -0.9f + 1.8f * rng.next1D(), 0.0f), geometry.frames[0].n};
+            p = {Vec3(-0.9f + 1.8f * rng.next1D(), -0.9f + 1.8f * rng.next1D(), 0.0f), geometry.normals[0]};
         gathers.begin(g);
         PatchIncoming incoming;
         PhaseTimes times;

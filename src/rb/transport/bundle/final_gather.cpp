@@ -31,7 +31,7 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
             if (!geometry.materials[geometry.material[i]].diffuse) continue;
             // I(ωi = -d) is light travelling along +d: it arrives on the side
             // that faces -d, the front when n·d < 0 (reflect() pairs them so).
-            const bool minusOnFront = dot(geometry.frames[i].n, d) < 0;
+            const bool minusOnFront = dot(geometry.normals[i], d) < 0;
             Rgb toFront = minusOnFront ? incoming.minus[i] : Rgb();
             Rgb toBack = minusOnFront ? Rgb() : incoming.minus[i];
             if (twoWay) (minusOnFront ? toBack : toFront) += incoming.plus[i];
@@ -62,7 +62,7 @@ void IndirectAverage::resize(size_t patches, int walkLength) {
 
 Rgb IndirectAverage::mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const {
     if (count == 0) return {};
-    const Rgb& sum = dot(toward, geometry.frames[patch].n) > 0 ? front[patch] : back[patch];
+    const Rgb& sum = dot(toward, geometry.normals[patch]) > 0 ? front[patch] : back[patch];
     return sum / float(count);
 }
 

@@ -66,7 +66,7 @@ void evalInRuns(const std::vector<BundleMaterial>& materials, MaterialOf materia
 /// Static per-patch data, built once.
 struct PatchGeometry {
     std::span<const Patch> patches;
-    std::vector<Frame> frames;        ///< geometric frame (z = ng) of each patch
+    std::vector<Vec3> normals;        ///< ng of each patch, contiguous for the per-patch loops
     std::vector<float> invArea;       ///< 1 / A_i
     std::vector<uint32_t> material;   ///< index into materials
     std::vector<BundleMaterial> materials;
@@ -74,7 +74,11 @@ struct PatchGeometry {
     float radius = 0;
 
     size_t size() const { return patches.size(); }
-    /// Frames, areas and the bounding sphere; materials stay empty (tests of the
+    /// Patch i's geometric frame (z = ng), rebuilt from its normal where it is
+    /// needed: 36 bytes per patch fewer to keep, a few flops per use
+    /// (docs/performance.md, memory).
+    Frame frame(size_t i) const { return Frame(normals[i]); }
+    /// Normals, areas and the bounding sphere; materials stay empty (tests of the
     /// visibility layer need none).
     static PatchGeometry build(std::span<const Patch> patches);
 };

@@ -80,7 +80,7 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
         };
         pairs.clear();
         for (size_t i = r.begin(); i != r.end(); ++i) {
-            const Frame& fr = geometry.frames[i];
+            const Frame fr = geometry.frame(i);
             const BundleMaterial& m = geometry.materials[geometry.material[i]];
             const Vec3 in = fr.toLocal(d);        // ωi = +d; ωi = -d is -in
             const Vec3 out = fr.toLocal(dNext);   // ωo = +d'; ωo = -d' is -out

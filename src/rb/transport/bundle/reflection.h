@@ -10,7 +10,8 @@ namespace rb {
 /// L_i(±d') = Le_i(±d') + D_i(±d') + w Σ_{ωi ∈ {+d,-d}} f_i(ωi, ±d') I_i(ωi),
 /// for every patch, in its geometric frame, with Le the transported part of the
 /// emission (BundleMaterial::transported) and D the shadow-ray direct light
-/// toward ±d' (nullptr = none). One-way (twoWay = false) fills only L(+d').
+/// toward ±d' (nullptr = none; it may be &radiance, each patch's D being read
+/// before its L is written). One-way (twoWay = false) fills only L(+d').
 /// Without `withSource` the source Le + D is left out: D-step iteration adds it
 /// only where a walk starts.
 void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,

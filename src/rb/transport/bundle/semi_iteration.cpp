@@ -32,7 +32,7 @@ void semiIterate(const PatchGeometry& geometry, const PatchIncoming& incoming, V
     const float keep = 1 - alpha;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
-            const Vec3 ng = geometry.frames[i].n;
+            const Vec3 ng = geometry.normals[i];
             const BundleMaterial& m = geometry.materials[geometry.material[i]];
             // A side reflects the light arriving from its own hemisphere: ωi = +d
             // (twoWay only) or ωi = -d, whichever lies on that side. The light on

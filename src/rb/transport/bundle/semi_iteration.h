@@ -28,8 +28,8 @@ struct SideRadiance {
 
 /// One semi-iteration update after the transfer along ±d: L' per side from
 /// I(±d) (and the shadow-ray direct light D toward ±d', both sides of which it
-/// holds), then S ← α L' + (1-α) S, then L(±d') read from S for the next
-/// transfer. Every material of `geometry` must be diffuse.
+/// holds; it may be &radiance, as in reflect()), then S ← α L' + (1-α) S, then
+/// L(±d') read from S for the next transfer. Every material of `geometry` must be diffuse.
 void semiIterate(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, Vec3 dNext, float weight,
                  bool twoWay, const PatchRadiance* direct, float alpha, SideRadiance& average,
                  PatchRadiance& radiance);
