@@ -17,7 +17,7 @@ using namespace rb_cli_test;
 namespace {
 
 TEST_F(CliTest, AnImageTooLargeForMemoryIsRefusedWithWhatTakesTheRoom) {
-    // 16384² × 64 item-buffer samples of 40 B: 640 GiB.
+    // 16384² × 64 item-buffer samples of 41 B (the sample, its cell, its deferred slot): 656 GiB.
     expectInputError("render cornell --resolution 16384x16384 --eye-samples 64 -q -o " + (dir / "a.exr").string(),
                      {"item buffer", "available to this process"});
 }

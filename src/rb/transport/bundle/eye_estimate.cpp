@@ -117,7 +117,8 @@ void EyeEstimator::classify(int layer) {
             slot = 0;
         } else if (const int8_t code = m_patchSide[s.patch]; code & kDeferrable) {
             const bool emits = !m_geometry.materials[m_geometry.material[s.patch]].emission.isBlack();
-            const bool side = s.cosEye != 0 && (s.cosEye > 0) == ((code & kPositiveSide) != 0);
+            const float cosEye = s.cosEye();
+            const bool side = cosEye != 0 && (cosEye > 0) == ((code & kPositiveSide) != 0);
             const bool front = !emits || (dot(s.toEye, m_geometry.normals[s.patch]) > 0) == ((code & kFront) != 0);
             if (side && front) slot = s.patch + 1;
         }
@@ -222,7 +223,7 @@ Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, floa
     const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
     Rgb P = emittedAt(s, m);
     // Lambert: one dot product instead of a frame.
-    if (m.diffuse) return P + lambertReflected(m, dot(s.normal, d) * s.cosEye, Iminus, Iplus, weight, twoWay);
+    if (m.diffuse) return P + lambertReflected(m, dot(s.normal, d) * s.cosEye(), Iminus, Iplus, weight, twoWay);
     // BSDF in the shading frame at the exact point (Phong interpolation).
     const LocalPair w = localPair(s, d);
     return glossyReflected(P, evalBsdf(m, -w.in, w.wo), twoWay ? evalBsdf(m, w.in, w.wo) : Rgb(), Iminus, Iplus,

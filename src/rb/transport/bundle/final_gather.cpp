@@ -103,8 +103,7 @@ Rgb FinalGather::estimate(const ItemSample& s, const IndirectAverage& cache, Vec
         // The shadow emitters' light reaching the previous vertex is that
         // vertex's shadow ray (the eye's pass at x, eyeDirect below after).
         if (!m_direct || !m_direct->shadowMaterial(patch->material)) L += beta * m_scene.emitted(hit->patch, toX);
-        ItemSample at{hit->patch, patch->shadingNormal(hit->bary), toX, hit->bary, 0.0f};
-        at.cosEye = dot(at.normal, toX);
+        const ItemSample at{hit->patch, patch->shadingNormal(hit->bary), toX, hit->bary};
         if (m_direct) {
             const Vec3 uLight{rng.next1D(), rng.next1D(), rng.next1D()};
             L += beta * m_direct->eyeDirect(at, uLight, rng);

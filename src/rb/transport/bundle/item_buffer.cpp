@@ -25,12 +25,11 @@ Ray cameraRay(const Scene& scene, int x, int y, int k, int c, Vec2 u) {
 }
 
 ItemSample toSample(const Scene& scene, const Ray& ray, const std::optional<Hit>& hit) {
-    ItemSample out = {kNoPatch, {0, 0, 1}, -ray.d, {0, 0}, 0.0f};
+    ItemSample out = {kNoPatch, {0, 0, 1}, -ray.d, {0, 0}};
     if (hit) {
         out.patch = hit->patch;
         out.bary = hit->bary;
         out.normal = scene.patch(hit->patch).shadingNormal(hit->bary);
-        out.cosEye = dot(out.normal, out.toEye);
     }
     return out;
 }

@@ -17,7 +17,9 @@ struct ItemSample {
     Vec3 normal;      ///< unit shading normal at the hit
     Vec3 toEye;       ///< unit direction from the hit to the eye (= -ray direction)
     Vec2 bary;        ///< barycentrics of the hit on the patch
-    float cosEye;     ///< dot(normal, toEye): the side of the shading frame the eye is on
+    /// The side of the shading frame the eye is on (computed, not kept: 4 of
+    /// a sample's 36 bytes, which a million samples take).
+    float cosEye() const { return dot(normal, toEye); }
 };
 
 struct ItemBuffer {
