@@ -29,6 +29,21 @@ void sendAverage(const DirectAverage& average, size_t i, Rgb fOverCount, bool pl
     plus = fOverCount * (plusFront ? average.front[i] : average.back[i]);
     minus = fOverCount * (plusFront ? average.back[i] : average.front[i]);
 }
+
+/// The sampler sees only the shadow emitters: the others' emission is zeroed
+/// in its copy of the materials, so pdfA is 0 on them. None where every
+/// emitting material is a shadow material: the copy would be the scene's own.
+std::optional<EmitterSampler> shadowEmittersAlone(const Scene& scene, const std::vector<uint8_t>& shadowMaterial) {
+    std::vector<Material> shadow = scene.materials();
+    bool zeroed = false;
+    for (size_t m = 0; m < shadow.size(); ++m)
+        if (!shadowMaterial[m] && !shadow[m].emission.isBlack()) {
+            shadow[m].emission = Rgb();
+            zeroed = true;
+        }
+    if (!zeroed) return std::nullopt;
+    return EmitterSampler(scene.patches(), shadow);
+}
 }  // namespace
 
 Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit) {
@@ -59,13 +74,12 @@ std::vector<uint8_t> shadowMaterials(const Scene& scene, const BundleOptions& op
 
 DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, std::vector<uint8_t> shadowMaterial,
                          uint64_t seed)
-    : m_scene(scene), m_geometry(geometry), m_shadowMaterial(std::move(shadowMaterial)), m_seed(seed) {
-    // The sampler sees only the shadow emitters: the others' emission is zeroed
-    // in its copy of the materials, so pdfA is 0 on them.
-    std::vector<Material> shadow = scene.materials();
-    for (size_t m = 0; m < shadow.size(); ++m)
-        if (!m_shadowMaterial[m]) shadow[m].emission = Rgb();
-    m_sampler = EmitterSampler(scene.patches(), shadow);
+    : m_scene(scene),
+      m_geometry(geometry),
+      m_shadowMaterial(std::move(shadowMaterial)),
+      m_ownSampler(shadowEmittersAlone(scene, m_shadowMaterial)),
+      m_sampler(m_ownSampler ? *m_ownSampler : scene.emitters()),
+      m_seed(seed) {
     for (uint32_t i : m_sampler.patchIndices()) m_emitterPatches.push_back(scene.patch(i));
     m_emitterRays = std::make_unique<RayCaster>(m_emitterPatches);
     for (uint32_t material : geometry.material) m_anyNonDiffuse |= !geometry.materials[material].diffuse;

@@ -24,6 +24,7 @@
 #include "rb/scene/emitters.h"
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -116,13 +117,17 @@ private:
 
     const Scene& m_scene;
     const PatchGeometry& m_geometry;
-    EmitterSampler m_sampler;
+    std::vector<uint8_t> m_shadowMaterial;
+    /// A sampler of the shadow emitters alone where some emitter stays on the
+    /// bundles; none where they all go to shadow rays, and m_sampler is then
+    /// the scene's own (the same one, which a million patches make 5 MB).
+    std::optional<EmitterSampler> m_ownSampler;
+    const EmitterSampler& m_sampler;
     /// The shadow emitters alone (the sampler's patches, in its order): a BSDF
     /// ray that misses them adds nothing, so only those that reach one are
     /// tested against the whole scene, and then for occlusion before it.
     std::vector<Patch> m_emitterPatches;
     std::unique_ptr<RayCaster> m_emitterRays;
-    std::vector<uint8_t> m_shadowMaterial;
     uint64_t m_seed;
     bool m_anyNonDiffuse = false;  ///< some patch is not diffuse: DirectAverage keeps last samples
 };

@@ -230,6 +230,44 @@ TEST(EyeDirect, BatchesGiveTheSingleSamplesBits) {
     EXPECT_EQ(batchRng.next1D(), singleRng.next1D()) << "the batch drew the RNG differently";
 }
 
+// The shadow rays sample the shadow emitters alone: where every emitter is
+// one, with the scene's own sampler (no copy); where some stay on the
+// bundles, with a sampler of their own that never picks those.
+TEST(DirectLight, SamplesTheShadowEmittersAlone) {
+    LoadOptions lo;
+    lo.width = lo.height = 8;
+    lo.targetPatches = 600;
+    const auto lightOf = [](const Scene& scene) {
+        PatchGeometry g = PatchGeometry::build(scene.patches());
+        g.materials = bundleMaterials(scene, shadowMaterials(scene, BundleOptions()));
+        return std::make_pair(g, shadowMaterials(scene, BundleOptions()));
+    };
+    auto box = loadScene("cornell", lo);
+    auto [boxGeometry, boxShadow] = lightOf(*box);
+    const DirectLight boxLight(*box, boxGeometry, boxShadow, 1);
+    EXPECT_EQ(&boxLight.sampler(), &box->emitters());
+
+    // Every material glows: the small ones go to shadow rays, the white one
+    // (most of the surface) stays on the bundles.
+    auto glowing = test::glowingBox("cornell", lo);
+    auto [geometry, shadow] = lightOf(*glowing);
+    const DirectLight light(*glowing, geometry, shadow, 1);
+    EXPECT_NE(&light.sampler(), &glowing->emitters());
+    size_t onShadowRays = 0, onBundles = 0;
+    for (uint32_t i = 0; i < glowing->patches().size(); ++i) {
+        ASSERT_GT(glowing->emitters().pdfA(i), 0.0f);
+        if (shadow[glowing->patch(i).material]) {
+            ++onShadowRays;
+            EXPECT_GT(light.sampler().pdfA(i), 0.0f) << i;
+        } else {
+            ++onBundles;
+            EXPECT_EQ(light.sampler().pdfA(i), 0.0f) << i;
+        }
+    }
+    EXPECT_GT(onShadowRays, 0u);
+    EXPECT_GT(onBundles, 0u);
+}
+
 TEST(DirectLight, LargeEmittersStayOnTheBundles) {
     LoadOptions lo;
     lo.width = lo.height = 8;
