@@ -11,7 +11,7 @@ namespace rb {
 
 struct MemoryEstimate {
     struct Part {
-        std::string what;  ///< "item buffer (1024x1024 pixels x 64 samples x 36 B)"
+        std::string what;  ///< "item buffer (67108864 samples x 41 B)"
         double bytes = 0;
     };
     std::vector<Part> parts;

@@ -105,6 +105,20 @@ RTCRayHit toRtcRayHit(const Ray& ray) {
     return rayHit;
 }
 
+/// `rays` in streams of kStream on the stack: each stream converted with
+/// `toRtc`, traced by `trace(stream, n)`, and its results handed to
+/// `read(index in rays, ray)`.
+template <class RtcRay, class ToRtc, class Trace, class Read>
+void inStreams(std::span<const Ray> rays, ToRtc toRtc, Trace trace, Read read) {
+    alignas(16) RtcRay stream[kStream];
+    for (size_t first = 0; first < rays.size(); first += kStream) {
+        const size_t n = std::min(kStream, rays.size() - first);
+        for (size_t i = 0; i < n; ++i) stream[i] = toRtc(rays[first + i]);
+        trace(stream, n);
+        for (size_t i = 0; i < n; ++i) read(first + i, stream[i]);
+    }
+}
+
 }  // namespace
 
 struct RayCaster::Impl {
@@ -175,13 +189,9 @@ void RayCaster::intersect(std::span<const Ray> rays, std::span<std::optional<Hit
         return;
     }
     RTCIntersectContext context = contextFor(coherence);
-    alignas(16) RTCRayHit stream[kStream];
-    for (size_t first = 0; first < rays.size(); first += kStream) {
-        const size_t n = std::min(kStream, rays.size() - first);
-        for (size_t i = 0; i < n; ++i) stream[i] = toRtcRayHit(rays[first + i]);
+    inStreams<RTCRayHit>(rays, toRtcRayHit, [&](RTCRayHit* stream, size_t n) {
         rtcIntersect1M(m_impl->scene.scene, &context, stream, unsigned(n), sizeof(RTCRayHit));
-        for (size_t i = 0; i < n; ++i) hits[first + i] = m_impl->hitOf(stream[i]);
-    }
+    }, [&](size_t i, const RTCRayHit& h) { hits[i] = m_impl->hitOf(h); });
 }
 
 void RayCaster::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, Coherence coherence) const {
@@ -191,13 +201,9 @@ void RayCaster::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, 
         return;
     }
     RTCIntersectContext context = contextFor(coherence);
-    alignas(16) RTCRay stream[kStream];
-    for (size_t first = 0; first < rays.size(); first += kStream) {
-        const size_t n = std::min(kStream, rays.size() - first);
-        for (size_t i = 0; i < n; ++i) stream[i] = toRtcRay(rays[first + i]);
+    inStreams<RTCRay>(rays, toRtcRay, [&](RTCRay* stream, size_t n) {
         rtcOccluded1M(m_impl->scene.scene, &context, stream, unsigned(n), sizeof(RTCRay));
-        for (size_t i = 0; i < n; ++i) blocked[first + i] = stream[i].tfar < 0.0f;
-    }
+    }, [&](size_t i, const RTCRay& r) { blocked[i] = r.tfar < 0.0f; });
 }
 
 bool RayCaster::occluded(const Ray& ray) const {

@@ -309,8 +309,8 @@ std::vector<double> BundleIteration::limitWeights() const {
 double BundleIteration::bytesPerPatch() const {
     size_t n = m_geometry.size();
     if (n == 0) return 0;
-    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() + m_average.front.capacity() +
-                    m_average.back.capacity() + m_directAverage.front.capacity() +
+    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
+                    m_average.front.capacity() + m_average.back.capacity() + m_directAverage.front.capacity() +
                     m_directAverage.back.capacity() + m_directAverage.lastG.capacity()) *
                    sizeof(Rgb);
     bytes += m_directAverage.lastIn.capacity() * sizeof(Vec3);

@@ -88,8 +88,14 @@ DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, std:
 void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average,
                               bool sampleAveraged) const {
     const size_t n = m_geometry.size();
-    out.resize(n);
-    if (m_sampler.empty()) return;
+    if (m_sampler.empty()) {
+        out.resize(n);
+        return;
+    }
+    // Sized only: every patch's pair is set below (out is L itself in
+    // BundleIteration, where clearing it first was one more pass per iteration).
+    out.plus.resize(n);
+    out.minus.resize(n);
     if (average) {
         average->front.resize(n);
         average->back.resize(n);

@@ -238,9 +238,10 @@ TEST(DirectLight, SamplesTheShadowEmittersAlone) {
     lo.width = lo.height = 8;
     lo.targetPatches = 600;
     const auto lightOf = [](const Scene& scene) {
+        std::vector<uint8_t> shadow = shadowMaterials(scene, BundleOptions());
         PatchGeometry g = PatchGeometry::build(scene.patches());
-        g.materials = bundleMaterials(scene, shadowMaterials(scene, BundleOptions()));
-        return std::make_pair(g, shadowMaterials(scene, BundleOptions()));
+        g.materials = bundleMaterials(scene, shadow);
+        return std::make_pair(g, shadow);
     };
     auto box = loadScene("cornell", lo);
     auto [boxGeometry, boxShadow] = lightOf(*box);
