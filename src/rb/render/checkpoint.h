@@ -31,7 +31,7 @@
 namespace rb {
 
 // 2: the bundle eye's deferred sums; 3: the patches' last shadow samples; 4: no D fields (D is computed into L)
-inline constexpr uint32_t kCheckpointVersion = 4;
+inline constexpr uint32_t kCheckpointVersion = 5;
 
 /// What a checkpoint says of the run besides the integrator's state.
 struct CheckpointInfo {

@@ -9,6 +9,7 @@
 #include "rb/scene/loader.h"
 #include "rb/scene/scene_hash.h"
 #include "rb/transport/bundle/bundle_iteration.h"
+#include "rb/transport/bundle/bundle_test_util.h"
 #include "rb/transport/methods.h"
 #include "rb/transport/resume.h"
 
@@ -60,9 +61,7 @@ std::vector<uint8_t> stateOf(const Integrator& integrator) {
 
 /// Runs `total` iterations straight and again as `split`, save, load into a
 /// fresh integrator, the rest; expects the same image and the same state.
-void expectResumeIsExact(const std::string& sceneName, const Flags& flags, int split, int total, int size = 24,
-                         int patches = 2000) {
-    const Scene& s = scene(sceneName, size, patches);
+void expectResumeIsExact(const Scene& s, const std::string& sceneName, const Flags& flags, int split, int total) {
     std::string what = sceneName;
     for (const auto& [name, value] : flags) what += " --" + name + " " + value;
     SCOPED_TRACE(what);
@@ -87,6 +86,11 @@ void expectResumeIsExact(const std::string& sceneName, const Flags& flags, int s
     EXPECT_EQ(resumed->image().pixels(), expected.pixels());
     EXPECT_EQ(stateOf(*resumed), expectedState);
     EXPECT_GT(expected.mean().average(), 0.0f);
+}
+
+void expectResumeIsExact(const std::string& sceneName, const Flags& flags, int split, int total, int size = 24,
+                         int patches = 2000) {
+    expectResumeIsExact(scene(sceneName, size, patches), sceneName, flags, split, total);
 }
 
 TEST(Resume, TheEyesDeferredSumsCrossTheSplit) {
@@ -134,6 +138,11 @@ TEST(Resume, BundleWithEverySchemeAndOptionIsBitIdentical) {
     // The glossy patches' last shadow samples, cast at 4, are sent again after the split.
     expectResumeIsExact("cornell-glossy", {{"patch-direct-every", "4"}}, 5, 11);
     expectResumeIsExact("cornell-glossy", {{"scheme", "dstep"}, {"walk-length", "3"}}, 4, 9);
+    // Diffuse patches lit on both sides (second sums given before and after
+    // the split) and kept samples from lamps of different Le.
+    const auto twoSided = test::litOnBothSides(400, 24);
+    expectResumeIsExact(*twoSided, "lit on both sides", {}, 5, 11);
+    expectResumeIsExact(*twoSided, "lit on both sides", {{"patch-direct-every", "3"}}, 5, 11);
     // D-step's final gather holds a walk apart until it is complete: split in a walk's middle.
     expectResumeIsExact("cornell-glossy", {{"scheme", "dstep"}, {"walk-length", "3"}, {"final-gather-from", "0"}}, 4, 9);
 }

@@ -206,11 +206,22 @@ void BundleIteration::saveState(StateWriter& out) const {
     out.values("L.minus", m_L.minus);
     out.values("I.plus", m_I.plus);
     out.values("I.minus", m_I.minus);
-    out.values("direct-average.front", m_directAverage.front);
-    out.values("direct-average.back", m_directAverage.back);
-    out.value("direct-average.count", m_directAverage.count);
-    out.values("direct-average.last-in", m_directAverage.lastIn);
-    out.values("direct-average.last-G", m_directAverage.lastG);
+    {
+        // A slot as its three floats and its word (DirectAverage::Slot).
+        const auto& slots = m_directAverage.slots;
+        std::vector<Vec3> v(slots.size());
+        std::vector<uint32_t> word(slots.size());
+        for (size_t i = 0; i < slots.size(); ++i) {
+            v[i] = {slots[i].v[0], slots[i].v[1], slots[i].v[2]};
+            word[i] = slots[i].word;
+        }
+        out.values("direct-average.slot-v", v);
+        out.values("direct-average.slot-word", word);
+        out.value("direct-average.seconds", uint64_t(m_directAverage.second.size()));
+        out.values("direct-average.second", m_directAverage.second);
+        out.values("direct-average.last-emission", m_directAverage.lastEmission);
+        out.value("direct-average.count", m_directAverage.count);
+    }
     out.values("semi-average.front", m_average.front);
     out.values("semi-average.back", m_average.back);
     out.state("bundle-sum", m_bundleSum);
@@ -236,13 +247,25 @@ void BundleIteration::loadState(StateReader& in) {
     in.values("L.minus", m_L.minus);
     in.values("I.plus", m_I.plus);
     in.values("I.minus", m_I.minus);
-    // The direct average has the patch count with shadow rays (the
-    // constructor's first patchDirect sized it), none without.
-    in.values("direct-average.front", m_directAverage.front);
-    in.values("direct-average.back", m_directAverage.back);
-    m_directAverage.count = in.value<int64_t>("direct-average.count");
-    in.values("direct-average.last-in", m_directAverage.lastIn);
-    in.values("direct-average.last-G", m_directAverage.lastG);
+    {
+        // The direct average has the patch count with shadow rays (the
+        // constructor's first patchDirect sized it), none without; its
+        // layout must be one this scene gives (DirectLight::fits).
+        auto& slots = m_directAverage.slots;
+        std::vector<Vec3> v(slots.size());
+        std::vector<uint32_t> word(slots.size());
+        in.values("direct-average.slot-v", v);
+        in.values("direct-average.slot-word", word);
+        for (size_t i = 0; i < slots.size(); ++i) slots[i] = {{v[i].x, v[i].y, v[i].z}, word[i]};
+        const uint64_t seconds = in.value<uint64_t>("direct-average.seconds");
+        if (seconds > slots.size()) in.fail("direct-average.seconds", "is more than the patches");
+        m_directAverage.second.resize(size_t(seconds));
+        in.values("direct-average.second", m_directAverage.second);
+        in.values("direct-average.last-emission", m_directAverage.lastEmission);
+        m_directAverage.count = in.value<int64_t>("direct-average.count");
+        if (m_direct && !slots.empty() && !m_direct->fits(m_directAverage))
+            in.fail("direct-average.slot-word", "does not match the scene's shadow emitters");
+    }
     in.values("semi-average.front", m_average.front);
     in.values("semi-average.back", m_average.back);
     in.state("bundle-sum", m_bundleSum);
@@ -310,10 +333,9 @@ double BundleIteration::bytesPerPatch() const {
     size_t n = m_geometry.size();
     if (n == 0) return 0;
     size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
-                    m_average.front.capacity() + m_average.back.capacity() + m_directAverage.front.capacity() +
-                    m_directAverage.back.capacity() + m_directAverage.lastG.capacity()) *
+                    m_average.front.capacity() + m_average.back.capacity()) *
                    sizeof(Rgb);
-    bytes += m_directAverage.lastIn.capacity() * sizeof(Vec3);
+    bytes += m_directAverage.bytes();
     bytes += m_geometry.normals.capacity() * sizeof(Vec3) + m_geometry.invArea.capacity() * sizeof(float) +
              m_geometry.material.capacity() * sizeof(uint32_t);
     return double(bytes) / double(n);

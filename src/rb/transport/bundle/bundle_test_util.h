@@ -3,6 +3,7 @@
 
 #include "rb/scene/builder.h"
 #include "rb/scene/builtin/builtin_scenes.h"
+#include "rb/scene/builtin/scene_kit.h"
 #include "rb/scene/loader.h"
 #include "rb/testing/centre_view.h"
 #include "rb/transport/bundle/bundle_iteration.h"
@@ -23,6 +24,38 @@ inline std::unique_ptr<Scene> glowingBox(const std::string& builtin, const LoadO
     for (MaterialDesc& m : d.materials) m.emission = Rgb(0.1f);
     d.name = "glowing " + builtin;
     return buildScene(d, options);
+}
+
+/// A two-sided white panel (object 0) between a red lamp before it and a blue
+/// one behind (objects 2 and 3), and a gold plate below (object 1) that both
+/// light: the diffuse patches receive shadow-ray light on both sides, and the
+/// glossy ones from emitters of different Le (DirectAverage's second sums and
+/// lastEmission). About `patches` patches, size² pixels.
+inline std::unique_ptr<Scene> litOnBothSides(int patches = 400, int size = 8) {
+    using namespace kit;
+    SceneDesc d;
+    d.name = "lit on both sides";
+    const uint32_t white = lambert(d, "white", Rgb(0.7f));
+    const uint32_t gold = conductor(d, "gold", "gold", 0.3f);
+    const uint32_t red = lambert(d, "red", Rgb(0.5f), Rgb(4, 1, 1));
+    const uint32_t blue = lambert(d, "blue", Rgb(0.5f), Rgb(1, 1, 4));
+    const Vec3 x(1, 0, 0);
+    // Unit quads span [-1, 1]²: a 2×2 panel, a 2×2 plate below it, 0.5×0.5 lamps.
+    addQuad(d, white, "panel", place({0, 0, 0}, {1, 1, 1}));
+    addQuad(d, gold, "plate", place({0, -1.2f, 0}, {1, 1, 1}, x, -90));
+    addQuad(d, red, "front_lamp", place({0, 0, 1.5f}, {0.25f, 0.25f, 1}, x, 180));
+    addQuad(d, blue, "back_lamp", place({0, 0, -1.5f}, {0.25f, 0.25f, 1}));
+    CameraDesc c;
+    c.position = {3, 1, 4};
+    c.lookAt = {0, 0, 0};
+    c.up = {0, 1, 0};
+    c.vfovDegrees = 50;
+    c.width = c.height = size;
+    d.camera = c;
+    LoadOptions lo;
+    lo.width = lo.height = size;
+    lo.targetPatches = patches;
+    return buildScene(d, lo);
 }
 
 /// The built-in furnace (L = Le/(1-ρ)) seen from its centre by a 150° camera

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace rb {
 
@@ -26,8 +27,29 @@ double toUnit(uint64_t x) { return double(x >> 11) * 0x1p-53; }
 /// f·Ē of diffuse patch i on the side each of ±d leaves from (`plusFront`: +d
 /// leaves from its front); fOverCount is its diffuse f over the estimates' count.
 void sendAverage(const DirectAverage& average, size_t i, Rgb fOverCount, bool plusFront, Rgb& plus, Rgb& minus) {
-    plus = fOverCount * (plusFront ? average.front[i] : average.back[i]);
-    minus = fOverCount * (plusFront ? average.back[i] : average.front[i]);
+    plus = fOverCount * average.sum(i, plusFront);
+    minus = fOverCount * average.sum(i, !plusFront);
+}
+
+/// A diffuse patch's word in DirectAverage::Slot, before any second sum: its
+/// first side (bit 0: the back), the side of its plane that `box` (the
+/// shadow emitters' bounds) reaches beyond `tolerance`, the rounding of a
+/// light direction's cosine near 0, and the front where it reaches both; or
+/// kUnlit where the box lies in the patch's plane (an emitter's own
+/// patches): every light point then meets it at a cosine of rounding, whose
+/// estimates are noise about 0. A wrong guess of the side costs a second
+/// sum, not light.
+uint32_t firstWord(const Patch& p, const Bounds3& box, double tolerance) {
+    double lo = double(INFINITY), hi = -double(INFINITY);
+    for (int c = 0; c < 8; ++c) {
+        const Vec3 corner((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y, (c & 4) ? box.hi.z : box.lo.z);
+        double s = 0;
+        for (int k = 0; k < 3; ++k) s += (double(corner[k]) - double(p.p[0][k])) * double(p.ng[k]);
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+    }
+    if (hi > tolerance) return 0u;
+    return lo < -tolerance ? 1u : DirectAverage::kUnlit;
 }
 
 /// The sampler sees only the shadow emitters: the others' emission is zeroed
@@ -83,6 +105,75 @@ DirectLight::DirectLight(const Scene& scene, const PatchGeometry& geometry, std:
     for (uint32_t i : m_sampler.patchIndices()) m_emitterPatches.push_back(scene.patch(i));
     m_emitterRays = std::make_unique<RayCaster>(m_emitterPatches);
     for (uint32_t material : geometry.material) m_anyNonDiffuse |= !geometry.materials[material].diffuse;
+    m_emissionOf.assign(scene.materials().size(), 0);
+    for (uint32_t m = 0; m < m_emissionOf.size(); ++m) {
+        if (!m_shadowMaterial[m]) continue;
+        const Rgb Le = scene.materials()[m].emission;
+        auto same = [&](Rgb e) { return std::memcmp(&e, &Le, sizeof(Rgb)) == 0; };
+        auto at = std::find_if(m_emissions.begin(), m_emissions.end(), same);
+        m_emissionOf[m] = uint32_t(at - m_emissions.begin());
+        if (at == m_emissions.end()) m_emissions.push_back(Le);
+    }
+}
+
+bool DirectAverage::add(size_t i, bool front, Rgb E) {
+    Slot& s = slots[i];
+    if (s.word == kUnlit) return true;
+    if (front == !(s.word & 1u)) {
+        s.v[0] += E.r;
+        s.v[1] += E.g;
+        s.v[2] += E.b;
+        return true;
+    }
+    if (s.word < 4) return false;
+    second[(s.word >> 2) - 1] += E;
+    return true;
+}
+
+void DirectAverage::addSecond(size_t i, Rgb E) {
+    RB_CHECK(slots[i].word < 2 && second.size() < (UINT32_MAX >> 2));
+    second.push_back(E);
+    slots[i].word |= uint32_t(second.size()) << 2;
+}
+
+DirectAverage DirectLight::emptyAverage() const {
+    DirectAverage a;
+    const size_t n = m_geometry.size();
+    a.slots.resize(n);
+    if (m_sampler.empty()) return a;
+    Bounds3 box;
+    for (const Patch& e : m_emitterPatches)
+        for (const Vec3& v : e.p) box.extend(v);
+    const Bounds3& scene = m_scene.bounds();
+    const double scale = double(std::max({1.0f, maxAbsComponent(scene.lo), maxAbsComponent(scene.hi)}));
+    // A float light direction's cosine with the plane is off by a few ulp of
+    // the coordinates; 1e-5 of them is over a hundred.
+    const double tolerance = 1e-5 * scale;
+    for (size_t i = 0; i < n; ++i)
+        if (m_geometry.materials[m_geometry.material[i]].diffuse)
+            a.slots[i].word = firstWord(m_geometry.patches[i], box, tolerance);
+    if (m_anyNonDiffuse && m_emissions.size() > 1) a.lastEmission.assign(n, 0);
+    return a;
+}
+
+bool DirectLight::fits(const DirectAverage& average) const {
+    const DirectAverage empty = emptyAverage();
+    if (average.slots.size() != empty.slots.size() || average.lastEmission.size() != empty.lastEmission.size() ||
+        average.count < 0)
+        return false;
+    std::vector<uint8_t> given(average.second.size(), 0);  // each second Σ belongs to one patch
+    for (size_t i = 0; i < average.slots.size(); ++i) {
+        const uint32_t word = average.slots[i].word;
+        if (m_geometry.materials[m_geometry.material[i]].diffuse) {
+            if ((word & 3u) != empty.slots[i].word) return false;
+            const size_t at = word >> 2;
+            if (at > given.size() || (at > 0 && given[at - 1]++)) return false;
+        } else if (!(average.lastS(i) >= 0) || !std::isfinite(average.lastS(i)) ||
+                   (!average.lastEmission.empty() && average.lastEmission[i] >= m_emissions.size())) {
+            return false;
+        }
+    }
+    return std::find(given.begin(), given.end(), 0) == given.end();
 }
 
 void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average,
@@ -97,23 +188,30 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
     out.plus.resize(n);
     out.minus.resize(n);
     if (average) {
-        average->front.resize(n);
-        average->back.resize(n);
-        average->lastIn.resize(m_anyNonDiffuse ? n : 0);
-        average->lastG.resize(m_anyNonDiffuse ? n : 0);
+        if (average->slots.size() != n) *average = emptyAverage();
         if (average->count == 0) sampleAveraged = true;  // the average needs a first estimate
         if (sampleAveraged) ++average->count;
     }
     const float invCount = average ? 1.0f / float(average->count) : 0.0f;
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
     // A sampled patch's light point, its BSDF toward ±d and what it receives
-    // if the shadow ray gets through.
+    // if the shadow ray gets through: G = Le s, Le the emitter's (m_emissions[emission]).
     struct Pending {
         size_t patch;
         Vec3 in;
+        float s;
+        uint32_t emission;
         Rgb G, fp, fm;
         bool plusFront;  ///< +d leaves from the patch's front
     };
+    // A diffuse patch's first light on its other side: given its Σ after the
+    // chunks, in patch order, so that the layout is the same in every run.
+    struct FirstOnSecond {
+        size_t patch;
+        Rgb E;
+        bool plusFront;
+    };
+    std::vector<std::vector<FirstOnSecond>> firsts(average ? chunks : 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         std::vector<Pending> pending;
         std::vector<Ray> rays;
@@ -121,21 +219,23 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
         for (size_t c = r.begin(); c != r.end(); ++c) {
             Rng rng(m_seed, streams::patchDirect(uint64_t(iteration), c));
             const size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
-            // The sample of patch i, whose ray was blocked or never cast when G is black.
-            const auto finish = [&](size_t i, Vec3 in, Rgb G, Rgb fp, Rgb fm, bool through, bool plusFront) {
+            // Patch q.patch's sample, whose ray got `through` (or was never cast: G black).
+            const auto finish = [&](const Pending& q, bool through) {
+                const size_t i = q.patch;
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
                 const bool averaged = average && m.diffuse;
                 if (through && !averaged) {
-                    out.plus[i] = fp * G;
-                    out.minus[i] = fm * G;
+                    out.plus[i] = q.fp * q.G;
+                    out.minus[i] = q.fm * q.G;
                 }
                 if (average && !m.diffuse) {
-                    average->lastIn[i] = in;
-                    average->lastG[i] = G;
+                    average->keep(i, q.in, through ? q.s : 0.0f);
+                    if (!average->lastEmission.empty()) average->lastEmission[i] = q.emission;
                 }
                 if (!averaged) return;
-                if (!G.isBlack()) (in.z > 0 ? average->front[i] : average->back[i]) += G;
-                sendAverage(*average, i, m.diffuseF * invCount, plusFront, out.plus[i], out.minus[i]);
+                if (through && !q.G.isBlack() && !average->add(i, q.in.z > 0, q.G))
+                    firsts[i / kPatchChunk].push_back({i, q.G, q.plusFront});
+                sendAverage(*average, i, m.diffuseF * invCount, q.plusFront, out.plus[i], out.minus[i]);
             };
             pending.clear();
             rays.clear();
@@ -150,9 +250,11 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                         sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
                         continue;
                     }
-                    const Rgb G = average->lastG[i];
-                    if (G.isBlack()) continue;
-                    const Vec3 in = average->lastIn[i];
+                    const uint32_t e = average->lastEmission.empty() ? 0 : average->lastEmission[i];
+                    const float s = average->lastS(i);
+                    if (s == 0) continue;
+                    const Rgb G = m_emissions[e] * s;
+                    const Vec3 in = average->lastIn(i);
                     out.plus[i] = evalBsdf(m, in, out1) * G;
                     out.minus[i] = evalBsdf(m, in, -out1) * G;
                     continue;
@@ -160,29 +262,38 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 Vec3 x = patch.point(uniformTriangle(rng.next2D()));
                 EmitterConnection e = connectToEmitter(m_sampler, x, rng);
                 if (!e.valid()) {
-                    finish(i, Vec3(), Rgb(), Rgb(), Rgb(), false, out1.z > 0);
+                    finish({i, Vec3(), 0.0f, 0, Rgb(), Rgb(), Rgb(), out1.z > 0}, false);
                     continue;
                 }
                 const Vec3 in = f.toLocal(e.wi);
                 const Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
-                // A kept or averaged sample counts even where f is 0 toward ±d: it serves later directions too.
-                if (!average && fp.isBlack() && fm.isBlack()) {
-                    finish(i, in, Rgb(), fp, fm, false, out1.z > 0);
+                // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
+                const float s = std::fabs(in.z) / e.pdfW;
+                const Pending q{i, in, s, m_emissionOf[m_scene.patch(e.sample.patch).material], e.Le * s, fp, fm,
+                                out1.z > 0};
+                // A kept or averaged sample counts even where f is 0 toward ±d
+                // (it serves later directions too), except where it is noise
+                // about 0 (DirectAverage::kUnlit).
+                const bool unlit = average && m.diffuse && average->slots[i].word == DirectAverage::kUnlit;
+                if (unlit || (!average && fp.isBlack() && fm.isBlack())) {
+                    finish(q, false);
                     continue;
                 }
-                // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
-                pending.push_back({i, in, e.Le * (std::fabs(in.z) / e.pdfW), fp, fm, out1.z > 0});
+                pending.push_back(q);
                 rays.push_back(spawnRayTo(x, patch.ng, e.sample.p, e.sample.n));
             }
             // The chunk's shadow rays together: about 1.2-1.5 times as fast as one at a time (bench_ray_caster).
             blocked.resize(rays.size());
             m_scene.rays().occluded(rays, blocked, RayCaster::Coherence::Incoherent);
-            for (size_t j = 0; j < pending.size(); ++j) {
-                const Pending& q = pending[j];
-                finish(q.patch, q.in, blocked[j] ? Rgb() : q.G, q.fp, q.fm, !blocked[j], q.plusFront);
-            }
+            for (size_t j = 0; j < pending.size(); ++j) finish(pending[j], !blocked[j]);
         }
     }, tbb::simple_partitioner());
+    for (const auto& chunk : firsts)
+        for (const FirstOnSecond& f : chunk) {
+            average->addSecond(f.patch, f.E);
+            const BundleMaterial& m = m_geometry.materials[m_geometry.material[f.patch]];
+            sendAverage(*average, f.patch, m.diffuseF * invCount, f.plusFront, out.plus[f.patch], out.minus[f.patch]);
+        }
 }
 
 Rgb DirectLight::eyeDirect(const ItemSample& s, Vec3 uLight, Rng& rng) const {

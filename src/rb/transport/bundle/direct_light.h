@@ -23,6 +23,7 @@
 #include "rb/sampling/mis.h"
 #include "rb/scene/emitters.h"
 
+#include <bit>
 #include <memory>
 #include <optional>
 #include <span>
@@ -54,17 +55,52 @@ Vec3 eyeLightPoint(uint64_t seed, uint64_t key, int64_t visit);
 ///
 /// A non-diffuse patch's direct light depends on the direction it is sent in,
 /// so it cannot be averaged into E. It keeps its last shadow-ray sample instead
-/// (the incident direction and Le|cos θ|/pdf), and in the iterations that cast
+/// (the incident direction and |cos θ|/pdf, with its emitter's Le), and in the iterations that cast
 /// no shadow ray (BundleOptions::patchDirectEvery) it sends f(ωl, ±d) times
 /// that sample toward the new ±d. Each iteration's estimate stays unbiased,
 /// because d is drawn independently of the sample; only consecutive iterations
 /// become correlated.
 struct DirectAverage {
-    std::vector<Rgb> front, back;  ///< Σ of the E estimates arriving on each side
+    /// 16 bytes per patch, read by the patch's material:
+    /// - diffuse: in `v`, the Σ of the E estimates on its first side; in
+    ///   `word`, which side that is (bit 0: the back; the one the shadow
+    ///   emitters lie on, DirectLight::emptyAverage) and, above bit 1, 1 +
+    ///   the place of its other side's Σ in `second`, given when that side
+    ///   first receives light (0: not yet; a block's inner faces never do);
+    ///   or kUnlit: every shadow emitter lies in its plane, and it takes no light;
+    /// - non-diffuse: in `v`, its last sample's ωl in the patch frame; in
+    ///   `word`, the bits of s = |cos θ_i| / pdfW, and G = Le s (s = 0:
+    ///   occluded or no light).
+    struct Slot {
+        float v[3] = {0, 0, 0};
+        uint32_t word = 0;
+    };
+    static constexpr uint32_t kUnlit = 2;
+    std::vector<Slot> slots;
+    std::vector<Rgb> second;             ///< the diffuse patches' other side's Σ E, in the order they were given
+    std::vector<uint32_t> lastEmission;  ///< non-diffuse: the last sample's Le (DirectLight's table), where Le differs between shadow emitters; else empty
     int64_t count = 0;
-    std::vector<Vec3> lastIn;  ///< non-diffuse patches: the last sample's ωl in the patch frame
-    std::vector<Rgb> lastG;    ///< and its Le |cos θ_i| / pdfW (black: occluded or no light); empty if all are diffuse
+
+    /// A diffuse patch's Σ E on one side.
+    Rgb sum(size_t i, bool front) const {
+        const Slot& s = slots[i];
+        if (front == !(s.word & 1u)) return {s.v[0], s.v[1], s.v[2]};
+        return s.word >= 4 ? second[(s.word >> 2) - 1] : Rgb();
+    }
+    /// Adds E to a diffuse patch's side (nothing where kUnlit); false where
+    /// that side has no Σ yet (addSecond()).
+    bool add(size_t i, bool front, Rgb E);
+    /// Gives diffuse patch i its other side's Σ, E.
+    void addSecond(size_t i, Rgb E);
+    Vec3 lastIn(size_t i) const { return {slots[i].v[0], slots[i].v[1], slots[i].v[2]}; }
+    float lastS(size_t i) const { return std::bit_cast<float>(slots[i].word); }
+    void keep(size_t i, Vec3 in, float s) { slots[i] = {{in.x, in.y, in.z}, std::bit_cast<uint32_t>(s)}; }
+    size_t bytes() const {
+        return slots.capacity() * sizeof(Slot) + second.capacity() * sizeof(Rgb) +
+               lastEmission.capacity() * sizeof(uint32_t);
+    }
 };
+static_assert(sizeof(DirectAverage::Slot) == 16);
 
 /// Which emitters the shadow rays serve, and the two direct-light estimators.
 class DirectLight {
@@ -90,6 +126,12 @@ public:
     /// sample toward ±d (BundleOptions::patchDirectEvery).
     void patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, DirectAverage* average = nullptr,
                      bool sampleAveraged = true) const;
+    /// An empty average for this scene: no estimate yet, each diffuse
+    /// patch's first side the one that the shadow emitters' box lies on
+    /// (the front where it lies on both).
+    DirectAverage emptyAverage() const;
+    /// Whether `average` has emptyAverage()'s layout (a checkpoint's, read back).
+    bool fits(const DirectAverage& average) const;
 
     /// (T Le_S) at the visible point of item sample s toward the eye: NEE on the
     /// shadow emitters, and for non-diffuse BSDFs also one BSDF-sampled ray,
@@ -130,6 +172,11 @@ private:
     std::unique_ptr<RayCaster> m_emitterRays;
     uint64_t m_seed;
     bool m_anyNonDiffuse = false;  ///< some patch is not diffuse: DirectAverage keeps last samples
+    /// The shadow emitters' distinct Le, and per material its place there: a
+    /// kept sample's G is Le s, and where one Le serves every emitter the
+    /// sample does not say which.
+    std::vector<Rgb> m_emissions;
+    std::vector<uint32_t> m_emissionOf;
 };
 
 /// Which materials' emission goes to shadow rays: with Direct::Shadow, emitting

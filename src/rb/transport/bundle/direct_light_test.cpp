@@ -170,6 +170,150 @@ TEST(DirectLight, GlossyPatchesSendTheirLastSampleWithoutBias) {
     test::expectResolves(test::Comparison{"glossy patches' direct power", mean.mean, diff.stdError}, 4.0);
 }
 
+/// test::litOnBothSides with its patch geometry and shadow-ray direct light.
+struct LitOnBothSides {
+    std::unique_ptr<Scene> scene;
+    PatchGeometry geometry;
+    DirectLight direct;
+    LitOnBothSides()
+        : scene(test::litOnBothSides()), geometry(GlossyBox::geometryOf(*scene)),
+          direct(*scene, geometry, shadowMaterials(*scene, BundleOptions()), 3) {}
+};
+
+// A diffuse patch's averaged direct light is, after every iteration, its mean
+// fresh estimate so far on each side (the same light samples: the RNG is per
+// iteration), up to the rounding of a sum of up to kIterations floats (2^-24
+// each, ~4e-6 in all), the iteration that gives a side its second sum included.
+TEST(DirectLight, DiffusePatchesAverageTheLightOnBothSides) {
+    constexpr int kIterations = 64;
+    const LitOnBothSides s;
+    const size_t n = s.geometry.size();
+    DirectAverage average;
+    PatchRadiance averaged, fresh;
+    std::vector<Rgb> freshPlus(n), freshMinus(n);
+    const Vec3 d(0, 0.6f, 0.8f);  // +d leaves the panel's front (+z), −d its back
+    size_t off = 0;
+    for (int k = 0; k < kIterations; ++k) {
+        s.direct.patchDirect(d, k, averaged, &average, true);
+        s.direct.patchDirect(d, k, fresh, nullptr);
+        for (size_t i = 0; i < n; ++i) {
+            if (!s.geometry.materials[s.geometry.material[i]].diffuse) continue;
+            freshPlus[i] += fresh.plus[i];
+            freshMinus[i] += fresh.minus[i];
+            const Rgb plus = freshPlus[i] / float(k + 1), minus = freshMinus[i] / float(k + 1);
+            for (int c = 0; c < 3; ++c)
+                off += std::fabs(averaged.plus[i][c] - plus[c]) > 1e-5f * plus[c] ||
+                       std::fabs(averaged.minus[i][c] - minus[c]) > 1e-5f * minus[c];
+        }
+    }
+    EXPECT_EQ(off, 0u);
+    size_t panel = 0, bothLit = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const bool isPanel = s.scene->patch(uint32_t(i)).object == 0;
+        panel += isPanel;
+        bothLit += isPanel && freshPlus[i].average() > 0 && freshMinus[i].average() > 0;
+    }
+    EXPECT_GT(panel, 50u);
+    EXPECT_EQ(bothLit, panel);
+    // Every panel patch has its second sum; besides them, only lamp patches
+    // may (a light point in their own plane, at a cosine of rounding), and
+    // not the gold plate's (not diffuse).
+    size_t panelSeconds = 0, lampPatches = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t object = s.scene->patch(uint32_t(i)).object;
+        panelSeconds += object == 0 && average.slots[i].word >= 4;
+        lampPatches += object >= 2;
+    }
+    EXPECT_EQ(panelSeconds, panel);
+    EXPECT_LE(average.second.size(), panel + lampPatches);
+}
+
+// The Cornell box's shadow-ray state is one 16-byte slot a patch: no wall is
+// lit on both sides (the blocks' inner faces see the light, but their rays
+// hit the block), and its light's own patches, in whose plane the light
+// lies, take none of the rounding noise of their cosines (kUnlit).
+TEST(DirectLight, TheCornellBoxKeepsOneSlotAPatch) {
+    LoadOptions lo;
+    lo.width = lo.height = 8;
+    lo.targetPatches = 4000;
+    const auto box = loadScene("cornell", lo);
+    PatchGeometry geometry = GlossyBox::geometryOf(*box);
+    const DirectLight direct(*box, geometry, shadowMaterials(*box, BundleOptions()), 1);
+    DirectAverage average;
+    PatchRadiance D;
+    Rng rng(2);
+    for (int k = 0; k < 32; ++k) direct.patchDirect(uniformSphere(rng.next2D()), k, D, &average, true);
+    size_t unlit = 0, emitters = 0;
+    for (size_t i = 0; i < geometry.size(); ++i) {
+        const bool emits = box->emitters().pdfA(uint32_t(i)) > 0;
+        emitters += emits;
+        unlit += average.slots[i].word == DirectAverage::kUnlit;
+        if (emits) {
+            EXPECT_EQ(average.slots[i].word, DirectAverage::kUnlit) << i;
+        }
+    }
+    EXPECT_GT(emitters, 10u);
+    EXPECT_EQ(unlit, emitters);
+    EXPECT_TRUE(average.second.empty());
+    EXPECT_TRUE(average.lastEmission.empty());
+    EXPECT_EQ(average.bytes(), 16 * geometry.size());
+}
+
+// A checkpoint's direct average is read back only with a layout this scene
+// gives: its diffuse patches' first sides, one patch per second sum, kept
+// samples with a finite s ≥ 0 from one of the emitters.
+TEST(DirectLight, FitsOnlyALayoutOfItsScene) {
+    const LitOnBothSides s;
+    DirectAverage average;
+    PatchRadiance D;
+    for (int k = 0; k < 4; ++k) s.direct.patchDirect(Vec3(0, 0.6f, 0.8f), k, D, &average, true);
+    ASSERT_TRUE(s.direct.fits(average));
+    size_t diffuse = 0, glossy = 0;
+    for (size_t i = 0; i < s.geometry.size(); ++i)
+        (s.geometry.materials[s.geometry.material[i]].diffuse ? diffuse : glossy) = i;
+    DirectAverage bad = average;
+    bad.slots[diffuse].word ^= 1u;  // the other first side
+    EXPECT_FALSE(s.direct.fits(bad));
+    bad = average;
+    bad.second.emplace_back();  // a sum no patch owns
+    EXPECT_FALSE(s.direct.fits(bad));
+    bad = average;
+    bad.keep(glossy, Vec3(0, 0, 1), -1.0f);
+    EXPECT_FALSE(s.direct.fits(bad));
+    bad = average;
+    bad.lastEmission[glossy] = 2;  // two lamps' Le
+    EXPECT_FALSE(s.direct.fits(bad));
+}
+
+// Between shadow rays a non-diffuse patch sends its kept sample, G = Le s
+// with the Le of the emitter it came from (DirectAverage::lastEmission where
+// they differ): toward a new direction it must give the bits of a fresh
+// estimate with the same light sample.
+TEST(DirectLight, KeptSamplesRememberTheirEmitter) {
+    const LitOnBothSides s;
+    const size_t n = s.geometry.size();
+    DirectAverage average;
+    PatchRadiance kept, fresh;
+    Rng rng(9);
+    size_t glossy = 0, lit = 0, differ = 0;
+    for (int64_t k = 0; k < 4; ++k) {
+        s.direct.patchDirect(uniformSphere(rng.next2D()), k, kept, &average, true);
+        const Vec3 next = uniformSphere(rng.next2D());
+        s.direct.patchDirect(next, k + 1, kept, &average, false);
+        s.direct.patchDirect(next, k, fresh, nullptr);  // iteration k's light samples
+        for (size_t i = 0; i < n; ++i) {
+            if (s.geometry.materials[s.geometry.material[i]].diffuse) continue;
+            ++glossy;
+            lit += !fresh.plus[i].isBlack() || !fresh.minus[i].isBlack();
+            differ += std::memcmp(&kept.plus[i], &fresh.plus[i], sizeof(Rgb)) != 0 ||
+                      std::memcmp(&kept.minus[i], &fresh.minus[i], sizeof(Rgb)) != 0;
+        }
+    }
+    EXPECT_FALSE(average.lastEmission.empty());
+    EXPECT_GT(lit, glossy / 4);
+    EXPECT_EQ(differ, 0u);
+}
+
 // BundleIteration computes the patches' D into L itself and the reflection
 // adds to it (reflect's `direct` may be &radiance). That must give the bits
 // of a D kept apart, for the glossy patches' deferred batch as well; a
