@@ -93,7 +93,9 @@ void BM_DefaultCornell256(benchmark::State& state) {
 /// The paper's sphere-flake (57k patches, gold conductors on a Phong floor) as
 /// `raybundle render flake --map-resolution 512 --resolution 512x512` runs it
 /// (issue 13's goal 1). Args: threads, direct light (0 shadow rays, the
-/// default; 1 bundles only, the pure method).
+/// default; 1 bundles only, the pure method), gather (1: its passes as they
+/// run after the default's 1000th estimate; 0: as before it, when the CLI's
+/// rate line of a shorter run is measured).
 void BM_SphereFlake(benchmark::State& state) {
     const Scene& scene = builtin("flake", 0, 512);
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
@@ -101,7 +103,7 @@ void BM_SphereFlake(benchmark::State& state) {
     BundleOptions options;
     options.mapResolution = 512;
     options.direct = state.range(1) == 0 ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
-    options.gatherFrom = 0;  // the gather's passes as they run after the default's 1000th estimate
+    if (state.range(2) == 1) options.gatherFrom = 0;
     measure(state, scene, settings, options);
 }
 
@@ -152,8 +154,8 @@ BENCHMARK(BM_BundleIteration)
     ->MinTime(1.0);
 
 BENCHMARK(BM_SphereFlake)
-    ->ArgNames({"threads", "pureBundle"})
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "pureBundle", "gather"})
+    ->ArgsProduct({{1, 2}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);
