@@ -215,10 +215,6 @@ size_t EyeEstimator::bytes() const {
            (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t) + m_lineGathers.bytes();
 }
 
-Rgb EyeEstimator::emittedAt(const ItemSample& s, const BundleMaterial& m) const {
-    return !m.emission.isBlack() && dot(s.toEye, m_geometry.normals[s.patch]) > 0 ? m.emission : Rgb();
-}
-
 Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, float weight, bool twoWay) const {
     const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
     Rgb P = emittedAt(s, m);

@@ -133,7 +133,10 @@ private:
     void phongMany(std::span<const ItemSample* const> samples, const PatchIncoming& incoming, Vec3 d, float weight,
                    bool twoWay, std::span<Rgb> out) const;
     /// The Le the eye sees at the sample: one-sided about the geometric normal.
-    Rgb emittedAt(const ItemSample& s, const BundleMaterial& m) const;
+    /// Here, so that the per-pixel loops inline it (it was a call per sample).
+    Rgb emittedAt(const ItemSample& s, const BundleMaterial& m) const {
+        return !m.emission.isBlack() && dot(s.toEye, m_geometry.normals[s.patch]) > 0 ? m.emission : Rgb();
+    }
     void computePatchEye(const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay);
     void buildCornerNeighbours();
     /// Which patches may be deferred, and whether deferring pays (m_defer).
