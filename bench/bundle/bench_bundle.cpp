@@ -1,7 +1,9 @@
 // One ray-bundle iteration (transfer, image estimate, reflection) on the
 // tessellated Cornell box, 512² map and 512² image, per engine and thread count.
 //   bench_bundle --benchmark_filter='scheme:[12]'   (the iteration schemes only)
-// Counters: ms per phase per iteration, iterations/s (wall clock).
+// Counters: ms per phase per iteration, iterations/s (wall clock), bytes per
+// patch of the iteration state and static data (B/patch) and of the state
+// alone (stateB/patch).
 
 #include "rb/scene/loader.h"
 #include "rb/transport/bundle/bundle_iteration.h"
@@ -132,6 +134,7 @@ void report(benchmark::State& state, const BundleIteration& it, int64_t n) {
     state.counters["direct_ms"] = 1e3 * t.direct / double(n);
     state.counters["it/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
     state.counters["B/patch"] = it.bytesPerPatch();
+    state.counters["stateB/patch"] = it.stateBytesPerPatch();
     state.counters["scratchMB"] = double(it.engineScratchBytes()) / 1e6;
     state.counters["stretches"] = double(it.mapStretches());  // the last iteration's
 }

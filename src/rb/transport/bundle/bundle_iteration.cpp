@@ -329,16 +329,23 @@ std::vector<double> BundleIteration::limitWeights() const {
     return w;
 }
 
-double BundleIteration::bytesPerPatch() const {
-    size_t n = m_geometry.size();
+double BundleIteration::stateBytesPerPatch() const {
+    const size_t n = m_geometry.size();
     if (n == 0) return 0;
-    size_t bytes = (m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
-                    m_average.front.capacity() + m_average.back.capacity()) *
-                   sizeof(Rgb);
-    bytes += m_directAverage.bytes();
-    bytes += m_geometry.normals.capacity() * sizeof(Vec3) + m_geometry.invArea.capacity() * sizeof(float) +
-             m_geometry.material.capacity() * sizeof(uint32_t);
-    return double(bytes) / double(n);
+    const size_t planes = m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
+                          m_average.front.capacity() + m_average.back.capacity() + m_indirect.front.capacity() +
+                          m_indirect.back.capacity() + m_indirect.walkFront.capacity() +
+                          m_indirect.walkBack.capacity();
+    return double(planes * sizeof(Rgb) + m_directAverage.bytes()) / double(n);
+}
+
+double BundleIteration::bytesPerPatch() const {
+    const size_t n = m_geometry.size();
+    if (n == 0) return 0;
+    const size_t geometry = m_geometry.normals.capacity() * sizeof(Vec3) +
+                            m_geometry.invArea.capacity() * sizeof(float) +
+                            m_geometry.material.capacity() * sizeof(uint32_t);
+    return stateBytesPerPatch() + double(geometry) / double(n);
 }
 
 }  // namespace rb

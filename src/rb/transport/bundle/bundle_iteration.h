@@ -77,10 +77,12 @@ public:
     bool eyeDefers() const { return m_eye.defers(); }
     void resetTimes() { m_times = {}; }
     /// Memory that grows with the patch count, per patch: the iteration state
-    /// (L and I for ±d: 48 B) plus the static data the iteration reads.
+    /// plus the static data the iteration reads (normal, 1/A, material: 20 B).
     double bytesPerPatch() const;
-    /// Bytes of the iteration state alone (L(±d), I(±d)), per patch.
-    static constexpr size_t kStateBytesPerPatch = 4 * sizeof(Rgb);
+    /// The iteration state alone, per patch: what changes from one iteration
+    /// to the next. L and I for ±d (48 B), the shadow rays' slots and second
+    /// sums (DirectAverage), semi-iteration's and the final gather's averages.
+    double stateBytesPerPatch() const;
     /// Fragment lists / id buffer, which scale with the map, not the patches.
     size_t engineScratchBytes() const { return m_engine->scratchBytes(); }
     /// How many stretches the last transfer cut the map into (1: none; BundleOptions::mapMemory).

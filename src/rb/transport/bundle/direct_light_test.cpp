@@ -259,6 +259,37 @@ TEST(DirectLight, TheCornellBoxKeepsOneSlotAPatch) {
     EXPECT_EQ(average.bytes(), 16 * geometry.size());
 }
 
+// Issue 13's goal: 64 bytes of iteration state per patch with shadow rays,
+// glossy patches or not (L and I for ±d, and the one slot), 48 without; the
+// final gather's irradiance averages add 24 where it runs (Auto turns it on
+// for an image small against the map, as these 8² ones). The lamps of two
+// colours add the kept samples' emitter index (4 B) and the panel's second
+// sums (12 B per panel patch).
+TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
+    LoadOptions lo;
+    lo.width = lo.height = 8;
+    lo.targetPatches = 2000;
+    BundleOptions shadow, pure, withFinal;
+    shadow.finalGather = pure.finalGather = BundleOptions::FinalGatherMode::Off;
+    pure.direct = BundleOptions::Direct::Bundle;
+    for (const std::string name : {"cornell", "cornell-glossy"}) {
+        const auto scene = loadScene(name, lo);
+        BundleIteration it(*scene, RenderSettings(), shadow);
+        for (int k = 0; k < 10; ++k, it.step(true))  // past a patch-direct-every of 8
+            EXPECT_EQ(it.stateBytesPerPatch(), 64.0) << name << " after " << k;
+        EXPECT_EQ(BundleIteration(*scene, RenderSettings(), pure).stateBytesPerPatch(), 48.0) << name;
+        EXPECT_EQ(BundleIteration(*scene, RenderSettings(), withFinal).stateBytesPerPatch(), 88.0) << name;
+    }
+    const auto twoSided = test::litOnBothSides();
+    BundleIteration it(*twoSided, RenderSettings(), shadow);
+    for (int j = 0; j < 8; ++j) it.step(true);
+    size_t panel = 0;
+    for (const Patch& p : twoSided->patches()) panel += p.object == 0;
+    const double n = double(twoSided->patches().size());
+    EXPECT_GE(it.stateBytesPerPatch(), 68.0 + 12.0 * double(panel) / n);
+    EXPECT_LE(it.stateBytesPerPatch(), 68.0 + 12.0 * (double(panel) + 64.0) / n);  // a few lamp patches may add theirs
+}
+
 // A checkpoint's direct average is read back only with a layout this scene
 // gives: its diffuse patches' first sides, one patch per second sum, kept
 // samples with a finite s ≥ 0 from one of the emitters.
