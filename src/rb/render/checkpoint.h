@@ -30,7 +30,8 @@
 
 namespace rb {
 
-// 2: the bundle eye's deferred sums; 3: the patches' last shadow samples; 4: no D fields (D is computed into L)
+// 2: the bundle eye's deferred sums; 3: the patches' last shadow samples; 4: no D fields (D is computed into L);
+// 5: the shadow rays' state in one slot per patch (DirectAverage)
 inline constexpr uint32_t kCheckpointVersion = 5;
 
 /// What a checkpoint says of the run besides the integrator's state.

@@ -39,9 +39,10 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     if (finalGather) perPatch += 24;
     // The eye's deferred sums, its side and its place in the list (EyeEstimator; a bound).
     if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 24 + 1 + 4;
-    // A diffuse patch's second side, where shadow emitters lie on both, or a
-    // kept sample's emitter, where their Le differ (DirectAverage; a bound).
-    if (options.direct == BundleOptions::Direct::Shadow && options.averageDirect) perPatch += 12;
+    // A diffuse patch's second side's sum (12 B), where it is lit on both,
+    // and a kept sample's emitter (4 B), where their Le differ (DirectAverage;
+    // a bound: the slot itself is in kBundleBytesPerPatch).
+    if (options.direct == BundleOptions::Direct::Shadow && options.averageDirect) perPatch += 16;
     m.add("patch state (" + times(patches, "patches", perPatch) + ")", patches * perPatch);
 
     const double pixels = double(size.width) * double(size.height);

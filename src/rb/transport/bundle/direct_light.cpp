@@ -195,12 +195,12 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
     const float invCount = average ? 1.0f / float(average->count) : 0.0f;
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
     // A sampled patch's light point, its BSDF toward ±d and what it receives
-    // if the shadow ray gets through: G = Le s, Le the emitter's (m_emissions[emission]).
+    // if the shadow ray gets through: G = Le s, Le that of emitter patch `lamp`.
     struct Pending {
         size_t patch;
         Vec3 in;
         float s;
-        uint32_t emission;
+        uint32_t lamp;
         Rgb G, fp, fm;
         bool plusFront;  ///< +d leaves from the patch's front
     };
@@ -211,7 +211,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
         Rgb E;
         bool plusFront;
     };
-    std::vector<std::vector<FirstOnSecond>> firsts(average ? chunks : 0);
+    std::vector<std::vector<FirstOnSecond>> firsts(average && sampleAveraged ? chunks : 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         std::vector<Pending> pending;
         std::vector<Ray> rays;
@@ -230,7 +230,9 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 }
                 if (average && !m.diffuse) {
                     average->keep(i, q.in, through ? q.s : 0.0f);
-                    if (!average->lastEmission.empty()) average->lastEmission[i] = q.emission;
+                    // Which Le, only where they differ (and s ≠ 0 reads it).
+                    if (through && !average->lastEmission.empty())
+                        average->lastEmission[i] = m_emissionOf[m_scene.patch(q.lamp).material];
                 }
                 if (!averaged) return;
                 if (through && !q.G.isBlack() && !average->add(i, q.in.z > 0, q.G))
@@ -269,8 +271,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 const Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
                 // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
                 const float s = std::fabs(in.z) / e.pdfW;
-                const Pending q{i, in, s, m_emissionOf[m_scene.patch(e.sample.patch).material], e.Le * s, fp, fm,
-                                out1.z > 0};
+                const Pending q{i, in, s, e.sample.patch, e.Le * s, fp, fm, out1.z > 0};
                 // A kept or averaged sample counts even where f is 0 toward ±d
                 // (it serves later directions too), except where it is noise
                 // about 0 (DirectAverage::kUnlit).
@@ -288,6 +289,11 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
             for (size_t j = 0; j < pending.size(); ++j) finish(pending[j], !blocked[j]);
         }
     }, tbb::simple_partitioner());
+    // Room for exactly the new sums: the few of a later iteration must not
+    // double the vector as push_back's growth would.
+    size_t given = 0;
+    for (const auto& chunk : firsts) given += chunk.size();
+    if (given > 0) average->second.reserve(average->second.size() + given);
     for (const auto& chunk : firsts)
         for (const FirstOnSecond& f : chunk) {
             average->addSecond(f.patch, f.E);

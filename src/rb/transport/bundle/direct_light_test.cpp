@@ -280,14 +280,23 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         EXPECT_EQ(BundleIteration(*scene, RenderSettings(), pure).stateBytesPerPatch(), 48.0) << name;
         EXPECT_EQ(BundleIteration(*scene, RenderSettings(), withFinal).stateBytesPerPatch(), 88.0) << name;
     }
+    // A shadow ray per patch in each of 33 iterations: each panel patch has
+    // then drawn both lamps but for a chance of about 2·0.57^33 (the red one
+    // has 57% of the power).
     const auto twoSided = test::litOnBothSides();
-    BundleIteration it(*twoSided, RenderSettings(), shadow);
-    for (int j = 0; j < 8; ++j) it.step(true);
-    size_t panel = 0;
-    for (const Patch& p : twoSided->patches()) panel += p.object == 0;
+    BundleOptions everyIteration = shadow;
+    everyIteration.patchDirectEvery = 1;
+    BundleIteration it(*twoSided, RenderSettings(), everyIteration);
+    for (int j = 0; j < 32; ++j) it.step(true);
+    size_t panel = 0, lamps = 0;
+    for (const Patch& p : twoSided->patches()) {
+        panel += p.object == 0;
+        lamps += p.object >= 2;
+    }
     const double n = double(twoSided->patches().size());
     EXPECT_GE(it.stateBytesPerPatch(), 68.0 + 12.0 * double(panel) / n);
-    EXPECT_LE(it.stateBytesPerPatch(), 68.0 + 12.0 * (double(panel) + 64.0) / n);  // a few lamp patches may add theirs
+    // Lamp patches may get a second sum too (DiffusePatchesAverageTheLightOnBothSides).
+    EXPECT_LE(it.stateBytesPerPatch(), 68.0 + 12.0 * double(panel + lamps) / n);
 }
 
 // A checkpoint's direct average is read back only with a layout this scene
