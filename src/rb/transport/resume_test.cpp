@@ -143,6 +143,8 @@ TEST(Resume, BundleWithEverySchemeAndOptionIsBitIdentical) {
     const auto twoSided = test::litOnBothSides(400, 24);
     expectResumeIsExact(*twoSided, "lit on both sides", {}, 5, 11);
     expectResumeIsExact(*twoSided, "lit on both sides", {{"patch-direct-every", "3"}}, 5, 11);
+    // The final gather's back sums, given before and after the split.
+    expectResumeIsExact(*twoSided, "lit on both sides", {{"final-gather", "on"}, {"final-gather-from", "0"}}, 5, 11);
     // D-step's final gather holds a walk apart until it is complete: split in a walk's middle.
     expectResumeIsExact("cornell-glossy", {{"scheme", "dstep"}, {"walk-length", "3"}, {"final-gather-from", "0"}}, 4, 9);
 }

@@ -28,6 +28,7 @@ rb_module(NAME bundle
     determinism_test.cpp
     direct_light_test.cpp
     scheme_test.cpp
+    indirect_average_test.cpp
   TEST_LABELS stat
   TEST_DEPS rb_path_tracer)
 

@@ -228,6 +228,8 @@ void BundleIteration::saveState(StateWriter& out) const {
     out.state("direct-sum", m_directSum);
     out.state("gather-sum", m_gatherSum);
     out.values("indirect-average.front", m_indirect.front);
+    out.value("indirect-average.backs", uint64_t(m_indirect.backPatch.size()));
+    out.values("indirect-average.back-patch", m_indirect.backPatch);
     out.values("indirect-average.back", m_indirect.back);
     out.value("indirect-average.count", m_indirect.count);
     out.values("indirect-average.walk-front", m_indirect.walkFront);
@@ -273,7 +275,13 @@ void BundleIteration::loadState(StateReader& in) {
     in.state("direct-sum", m_directSum);
     in.state("gather-sum", m_gatherSum);
     in.values("indirect-average.front", m_indirect.front);
+    const uint64_t backs = in.value<uint64_t>("indirect-average.backs");
+    if (backs > m_indirect.front.size()) in.fail("indirect-average.backs", "is more than the patches");
+    m_indirect.backPatch.resize(size_t(backs));
+    m_indirect.back.resize(size_t(backs));
+    in.values("indirect-average.back-patch", m_indirect.backPatch);
     in.values("indirect-average.back", m_indirect.back);
+    if (!m_indirect.indexBacks()) in.fail("indirect-average.back-patch", "is not increasing patch numbers");
     m_indirect.count = in.value<int64_t>("indirect-average.count");
     in.values("indirect-average.walk-front", m_indirect.walkFront);
     in.values("indirect-average.walk-back", m_indirect.walkBack);
@@ -333,10 +341,8 @@ double BundleIteration::stateBytesPerPatch() const {
     const size_t n = m_geometry.size();
     if (n == 0) return 0;
     const size_t planes = m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
-                          m_average.front.capacity() + m_average.back.capacity() + m_indirect.front.capacity() +
-                          m_indirect.back.capacity() + m_indirect.walkFront.capacity() +
-                          m_indirect.walkBack.capacity();
-    return double(planes * sizeof(Rgb) + m_directAverage.bytes()) / double(n);
+                          m_average.front.capacity() + m_average.back.capacity();
+    return double(planes * sizeof(Rgb) + m_directAverage.bytes() + m_indirect.bytes()) / double(n);
 }
 
 double BundleIteration::bytesPerPatch() const {

@@ -73,6 +73,8 @@ public:
     void loadState(StateReader& in);
 
     const PhaseTimes& times() const { return m_times; }
+    /// The final gather's irradiance sums (empty where it is off).
+    const IndirectAverage& indirectAverage() const { return m_indirect; }
     /// Whether the eye defers the samples of flat diffuse patches (EyeEstimator::accumulate).
     bool eyeDefers() const { return m_eye.defers(); }
     void resetTimes() { m_times = {}; }

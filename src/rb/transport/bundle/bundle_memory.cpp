@@ -34,9 +34,12 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     m.add("scene (" + times(patches, "patches", kSceneBytesPerPatch) + ")", patches * kSceneBytesPerPatch);
     double perPatch = kBundleBytesPerPatch;
     if (options.scheme == BundleOptions::Scheme::Semi) perPatch += 24;  // the running average L_n
-    // The final gather's IndirectAverage (counted for Auto too: a bound).
+    // The final gather's IndirectAverage (counted for Auto too: a bound): a
+    // front's sums, a back's with its patch number where light reaches it
+    // (12 + 4), the index (20 B per 64 patches); D-step's walk, per side.
     const bool finalGather = options.finalGather != BundleOptions::FinalGatherMode::Off;
-    if (finalGather) perPatch += 24;
+    if (finalGather) perPatch += 12 + 16 + 20.0 / 64;
+    if (finalGather && options.scheme == BundleOptions::Scheme::DStep) perPatch += 24;
     // The eye's deferred sums, its side and its place in the list (EyeEstimator; a bound).
     if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 24 + 1 + 4;
     // A diffuse patch's second side's sum (12 B), where it is lit on both,

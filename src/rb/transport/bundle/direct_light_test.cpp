@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 
 namespace rb {
 namespace {
@@ -261,8 +262,9 @@ TEST(DirectLight, TheCornellBoxKeepsOneSlotAPatch) {
 
 // Issue 13's goal: 64 bytes of iteration state per patch with shadow rays,
 // glossy patches or not (L and I for ±d, and the one slot), 48 without; the
-// final gather's irradiance averages add 24 where it runs (Auto turns it on
-// for an image small against the map, as these 8² ones). The lamps of two
+// final gather's irradiance averages add 12 where it runs (Auto turns it on
+// for an image small against the map, as these 8² ones), 16 more per patch
+// whose back light has reached, and 20 per 64 patches for their index. The lamps of two
 // colours add the kept samples' emitter index (4 B) and the panel's second
 // sums (12 B per panel patch).
 TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
@@ -278,7 +280,19 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         for (int k = 0; k < 10; ++k, it.step(true))  // past a patch-direct-every of 8
             EXPECT_EQ(it.stateBytesPerPatch(), 64.0) << name << " after " << k;
         EXPECT_EQ(BundleIteration(*scene, RenderSettings(), pure).stateBytesPerPatch(), 48.0) << name;
-        EXPECT_EQ(BundleIteration(*scene, RenderSettings(), withFinal).stateBytesPerPatch(), 88.0) << name;
+        BundleIteration final(*scene, RenderSettings(), withFinal);
+        for (int k = 0; k < 10; ++k) final.step(true);
+        const std::vector<uint32_t>& backs = final.indirectAverage().backPatch;
+        const size_t n = scene->patches().size(), words = (n + 63) / 64;
+        EXPECT_EQ(final.stateBytesPerPatch(), double(76 * n + 16 * backs.size() + 20 * words) / double(n)) << name;
+        // The backs are the blocks' insides, which the floor's patch-averaged
+        // light reaches under them, and the light's top, lit by the ceiling.
+        std::map<std::string, size_t> reached;
+        for (uint32_t p : backs) ++reached[scene->objects()[scene->patches()[p].object].name];
+        for (const auto& [object, count] : reached)
+            EXPECT_TRUE(object == "short_block" || object == "tall_block" || object == "light")
+                << name << ": " << count << " backs of " << object;
+        EXPECT_GT(backs.size(), 0u) << name;
     }
     // A shadow ray per patch in each of 33 iterations: each panel patch has
     // then drawn both lamps but for a chance of about 2·0.57^33 (the red one

@@ -8,6 +8,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
+#include <utility>
 
 namespace rb {
 
@@ -17,53 +20,158 @@ namespace {
 constexpr int kMaxVertices = 64;
 /// Russian roulette starts after this many bounces from x.
 constexpr int kRouletteDepth = 3;
+
+// The patches of a chunk own whole words of the bit sets.
+static_assert(kPatchChunk % 64 == 0);
+
+/// The light a diffuse patch receives this iteration on its front and its back.
+struct SidesIncoming {
+    Rgb toFront, toBack;
+};
+SidesIncoming sidesIncoming(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, bool twoWay,
+                            size_t i) {
+    // I(ωi = -d) is light travelling along +d: it arrives on the side
+    // that faces -d, the front when n·d < 0 (reflect() pairs them so).
+    const bool minusOnFront = dot(geometry.normals[i], d) < 0;
+    SidesIncoming s{minusOnFront ? incoming.minus[i] : Rgb(), minusOnFront ? Rgb() : incoming.minus[i]};
+    if (twoWay) (minusOnFront ? s.toBack : s.toFront) += incoming.plus[i];
+    return s;
+}
 }  // namespace
 
 void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight,
                           bool twoWay, int walkLength) {
     const size_t n = geometry.size();
     const bool walks = walkLength > 1;
-    RB_CHECK(front.size() == n && back.size() == n && (!walks || walkFront.size() == n));
-    std::vector<Rgb>& toFrontSums = walks ? walkFront : front;
-    std::vector<Rgb>& toBackSums = walks ? walkBack : back;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kPatchChunk), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
+    RB_CHECK(front.size() == n && (!walks || (walkFront.size() == n && walkBack.size() == n)));
+    std::atomic<bool> reached{false};
+    const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+        bool reachedHere = false;
+        for (size_t i = r.begin() * kPatchChunk, end = std::min(n, r.end() * kPatchChunk); i != end; ++i) {
             if (!geometry.materials[geometry.material[i]].diffuse) continue;
-            // I(ωi = -d) is light travelling along +d: it arrives on the side
-            // that faces -d, the front when n·d < 0 (reflect() pairs them so).
-            const bool minusOnFront = dot(geometry.normals[i], d) < 0;
-            Rgb toFront = minusOnFront ? incoming.minus[i] : Rgb();
-            Rgb toBack = minusOnFront ? Rgb() : incoming.minus[i];
-            if (twoWay) (minusOnFront ? toBack : toFront) += incoming.plus[i];
-            toFrontSums[i] += weight * toFront;
-            toBackSums[i] += weight * toBack;
+            const SidesIncoming s = sidesIncoming(geometry, incoming, d, twoWay, i);
+            if (walks) {
+                walkFront[i] += weight * s.toFront;
+                walkBack[i] += weight * s.toBack;
+                continue;
+            }
+            front[i] += weight * s.toFront;
+            if (const int64_t b = backIndex(uint32_t(i)); b >= 0) {
+                back[size_t(b)] += weight * s.toBack;
+            } else if (!s.toBack.isBlack()) {
+                m_newBacks[i / 64] |= uint64_t(1) << (i % 64);
+                reachedHere = true;
+            }
         }
+        if (reachedHere) reached.store(true, std::memory_order_relaxed);
     }, tbb::simple_partitioner());
+    // A new back's sum starts from 0, as the others did.
+    if (reached.load())
+        giveBacks([&](uint32_t i) { return Rgb() + weight * sidesIncoming(geometry, incoming, d, twoWay, i).toBack; });
     if (!walks) {
         ++count;
         return;
     }
     if (++walkCount < walkLength) return;
+    bool reachedInWalk = false;
     for (size_t i = 0; i < n; ++i) {
         front[i] += walkFront[i];
-        back[i] += walkBack[i];
-        walkFront[i] = walkBack[i] = Rgb();
+        walkFront[i] = Rgb();
+        if (const int64_t b = backIndex(uint32_t(i)); b >= 0) {
+            back[size_t(b)] += walkBack[i];
+        } else if (!walkBack[i].isBlack()) {
+            m_newBacks[i / 64] |= uint64_t(1) << (i % 64);
+            reachedInWalk = true;
+            continue;  // giveBacks takes it
+        }
+        walkBack[i] = Rgb();
     }
+    if (reachedInWalk) giveBacks([&](uint32_t i) { return Rgb() + std::exchange(walkBack[i], Rgb()); });
     count += walkCount;
     walkCount = 0;
 }
 
 void IndirectAverage::resize(size_t patches, int walkLength) {
     front.assign(patches, Rgb());
-    back.assign(patches, Rgb());
+    backPatch.clear();
+    back.clear();
+    m_hasBack.assign((patches + 63) / 64, 0);
+    m_backsBefore.assign(m_hasBack.size(), 0);
+    m_newBacks.assign(m_hasBack.size(), 0);
     walkFront.assign(walkLength > 1 ? patches : 0, Rgb());
     walkBack.assign(walkLength > 1 ? patches : 0, Rgb());
 }
 
+int64_t IndirectAverage::backIndex(uint32_t patch) const {
+    const uint64_t word = m_hasBack[patch / 64], bit = uint64_t(1) << (patch % 64);
+    if (!(word & bit)) return -1;
+    return int64_t(m_backsBefore[patch / 64]) + std::popcount(word & (bit - 1));
+}
+
+const Rgb* IndirectAverage::backOf(uint32_t patch) const {
+    const int64_t b = backIndex(patch);
+    return b >= 0 ? &back[size_t(b)] : nullptr;
+}
+
+template <class SumOf>
+void IndirectAverage::giveBacks(SumOf&& sumOf) {
+    size_t given = 0;
+    for (uint64_t w : m_newBacks) given += size_t(std::popcount(w));
+    // Merged from the end, in place: the lists grow by exactly what they take.
+    const size_t old = backPatch.size(), total = old + given;
+    backPatch.reserve(total);
+    back.reserve(total);
+    backPatch.resize(total);
+    back.resize(total);
+    size_t i = old, out = total;
+    for (size_t w = m_newBacks.size(); w-- > 0;) {
+        for (uint64_t bits = m_newBacks[w]; bits != 0;) {
+            const int top = 63 - std::countl_zero(bits);
+            bits &= ~(uint64_t(1) << top);
+            const uint32_t p = uint32_t(w * 64 + size_t(top));
+            for (; i > 0 && backPatch[i - 1] > p; --i) {
+                --out;
+                backPatch[out] = backPatch[i - 1];
+                back[out] = back[i - 1];
+            }
+            --out;
+            backPatch[out] = p;
+            back[out] = sumOf(p);
+        }
+        m_newBacks[w] = 0;
+    }
+    RB_CHECK(out == i && indexBacks());
+}
+
+bool IndirectAverage::indexBacks() {
+    if (back.size() != backPatch.size()) return false;
+    m_hasBack.assign((front.size() + 63) / 64, 0);
+    m_backsBefore.assign(m_hasBack.size(), 0);
+    for (size_t k = 0; k < backPatch.size(); ++k) {
+        const uint32_t p = backPatch[k];
+        if (p >= front.size() || (k > 0 && p <= backPatch[k - 1])) return false;
+        m_hasBack[p / 64] |= uint64_t(1) << (p % 64);
+    }
+    uint32_t run = 0;
+    for (size_t w = 0; w < m_hasBack.size(); ++w) {
+        m_backsBefore[w] = run;
+        run += uint32_t(std::popcount(m_hasBack[w]));
+    }
+    return true;
+}
+
+size_t IndirectAverage::bytes() const {
+    return (front.capacity() + back.capacity() + walkFront.capacity() + walkBack.capacity()) * sizeof(Rgb) +
+           backPatch.capacity() * sizeof(uint32_t) + m_hasBack.capacity() * sizeof(uint64_t) +
+           m_backsBefore.capacity() * sizeof(uint32_t) + m_newBacks.capacity() * sizeof(uint64_t);
+}
+
 Rgb IndirectAverage::mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const {
     if (count == 0) return {};
-    const Rgb& sum = dot(toward, geometry.normals[patch]) > 0 ? front[patch] : back[patch];
-    return sum / float(count);
+    if (dot(toward, geometry.normals[patch]) > 0) return front[patch] / float(count);
+    const Rgb* sum = backOf(patch);
+    return sum ? *sum / float(count) : Rgb();
 }
 
 FinalGather::FinalGather(const Scene& scene, const PatchGeometry& geometry, const DirectLight* direct)

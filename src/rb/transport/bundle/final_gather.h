@@ -41,8 +41,18 @@ namespace rb {
 /// (everything but the shadow emitters' direct light), estimated once per
 /// iteration. f·Ē is then the patch's reflected radiance toward any direction
 /// on that side.
+///
+/// Most patches take light on their front alone (a closed solid's faces, a
+/// room's walls), so the front's sums are per patch (12 B) and a back's sum
+/// is given only where light first arrives behind a patch (a thin panel lit
+/// from both sides). The backs are kept in patch order, found through a bit
+/// per patch and a count of the backs before each 64 patches: the layout
+/// depends on the light alone, not on the threads, and a mean reads the
+/// same bits as from a sum per side and patch.
 struct IndirectAverage {
-    std::vector<Rgb> front, back;
+    std::vector<Rgb> front;          ///< per patch
+    std::vector<uint32_t> backPatch; ///< increasing: the patches with a back sum
+    std::vector<Rgb> back;           ///< their sums, in the same order
     int64_t count = 0;
     /// Adds this iteration's I(±d) (d the current direction, w the transfer
     /// weight). With walks of D > 1 iterations (D-step), iteration k of a walk
@@ -56,9 +66,26 @@ struct IndirectAverage {
              int walkLength = 1);
     /// Ē on the side of patch i that `toward` points out of (black before the first add).
     Rgb mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const;
+    /// Patch i's back sum, or nullptr where it has none.
+    const Rgb* backOf(uint32_t patch) const;
+    /// Rebuilds the index of backPatch (after a checkpoint set it); false
+    /// where its ids are not increasing ids of front's patches.
+    bool indexBacks();
+    size_t bytes() const;
 
-    std::vector<Rgb> walkFront, walkBack;  ///< the current walk's iterations (D-step)
+    std::vector<Rgb> walkFront, walkBack;  ///< the current walk's iterations (D-step), per patch
     int64_t walkCount = 0;
+
+private:
+    /// Where patch i's back sum is in `back`, or -1.
+    int64_t backIndex(uint32_t patch) const;
+    /// Gives a back to each patch marked in m_newBacks, with the sum
+    /// sumOf(patch), keeping backPatch in order; clears the marks.
+    template <class SumOf>
+    void giveBacks(SumOf&& sumOf);
+    std::vector<uint64_t> m_hasBack;     ///< bit i % 64 of word i / 64: patch i has a back sum
+    std::vector<uint32_t> m_backsBefore; ///< per word: the backs of the patches before it
+    std::vector<uint64_t> m_newBacks;    ///< as m_hasBack: light reached the back this time (add())
 };
 
 class FinalGather {
