@@ -78,42 +78,43 @@ RTCIntersectContext contextFor(RayCaster::Coherence coherence) {
     return context;
 }
 
-RTCRay toRtcRay(const Ray& ray) {
-    RTCRay r{};
+/// Writes `ray` into r in place: built in a temporary and copied, as a
+/// stream's 64 rays were, the copy's wide loads waited on the narrow stores
+/// just made (store-to-load forwarding), 15% of a camera retrace's time.
+void setRtcRay(RTCRay& r, const Ray& ray) {
     r.org_x = ray.o.x;
     r.org_y = ray.o.y;
     r.org_z = ray.o.z;
+    r.tnear = ray.tMin;
     r.dir_x = ray.d.x;
     r.dir_y = ray.d.y;
     r.dir_z = ray.d.z;
-    r.tnear = ray.tMin;
-    r.tfar = ray.tMax;
     r.time = 0.0f;
+    r.tfar = ray.tMax;
     r.mask = 0xFFFFFFFFu;
     r.id = 0;
     r.flags = 0;
-    return r;
 }
 
 /// A closest-hit query of `ray`, no hit yet.
-RTCRayHit toRtcRayHit(const Ray& ray) {
-    RTCRayHit rayHit{};
-    rayHit.ray = toRtcRay(ray);
+void setRtcRayHit(RTCRayHit& rayHit, const Ray& ray) {
+    setRtcRay(rayHit.ray, ray);
+    rayHit.hit.Ng_x = rayHit.hit.Ng_y = rayHit.hit.Ng_z = 0.0f;
+    rayHit.hit.u = rayHit.hit.v = 0.0f;
     rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rayHit.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    return rayHit;
+    for (unsigned& id : rayHit.hit.instID) id = RTC_INVALID_GEOMETRY_ID;
 }
 
-/// `rays` in streams of kStream on the stack: each stream converted with
-/// `toRtc`, traced by `trace(stream, n)`, and its results handed to
-/// `read(index in rays, ray)`.
-template <class RtcRay, class ToRtc, class Trace, class Read>
-void inStreams(std::span<const Ray> rays, ToRtc toRtc, Trace trace, Read read) {
+/// `rays` in streams of kStream on the stack: each stream written by
+/// `set(stream[i], ray)`, traced by `trace(stream, n)`, and its results
+/// handed to `read(index in rays, ray)`.
+template <class RtcRay, class Set, class Trace, class Read>
+void inStreams(std::span<const Ray> rays, Set set, Trace trace, Read read) {
     alignas(16) RtcRay stream[kStream];
     for (size_t first = 0; first < rays.size(); first += kStream) {
         const size_t n = std::min(kStream, rays.size() - first);
-        for (size_t i = 0; i < n; ++i) stream[i] = toRtc(rays[first + i]);
+        for (size_t i = 0; i < n; ++i) set(stream[i], rays[first + i]);
         trace(stream, n);
         for (size_t i = 0; i < n; ++i) read(first + i, stream[i]);
     }
@@ -177,7 +178,8 @@ std::optional<Hit> RayCaster::intersect(const Ray& ray) const {
     // committed scene share no mutable state.
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rayHit = toRtcRayHit(ray);
+    RTCRayHit rayHit;
+    setRtcRayHit(rayHit, ray);
     rtcIntersect1(m_impl->scene.scene, &context, &rayHit);
     return m_impl->hitOf(rayHit);
 }
@@ -189,7 +191,7 @@ void RayCaster::intersect(std::span<const Ray> rays, std::span<std::optional<Hit
         return;
     }
     RTCIntersectContext context = contextFor(coherence);
-    inStreams<RTCRayHit>(rays, toRtcRayHit, [&](RTCRayHit* stream, size_t n) {
+    inStreams<RTCRayHit>(rays, setRtcRayHit, [&](RTCRayHit* stream, size_t n) {
         rtcIntersect1M(m_impl->scene.scene, &context, stream, unsigned(n), sizeof(RTCRayHit));
     }, [&](size_t i, const RTCRayHit& h) { hits[i] = m_impl->hitOf(h); });
 }
@@ -201,7 +203,7 @@ void RayCaster::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, 
         return;
     }
     RTCIntersectContext context = contextFor(coherence);
-    inStreams<RTCRay>(rays, toRtcRay, [&](RTCRay* stream, size_t n) {
+    inStreams<RTCRay>(rays, setRtcRay, [&](RTCRay* stream, size_t n) {
         rtcOccluded1M(m_impl->scene.scene, &context, stream, unsigned(n), sizeof(RTCRay));
     }, [&](size_t i, const RTCRay& r) { blocked[i] = r.tfar < 0.0f; });
 }
@@ -209,7 +211,8 @@ void RayCaster::occluded(std::span<const Ray> rays, std::span<uint8_t> blocked, 
 bool RayCaster::occluded(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRay r = toRtcRay(ray);
+    RTCRay r;
+    setRtcRay(r, ray);
     rtcOccluded1(m_impl->scene.scene, &context, &r);
     // Embree marks an occluded ray by setting tfar to -inf.
     return r.tfar < 0.0f;
