@@ -285,8 +285,8 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         const std::vector<uint32_t>& backs = final.indirectAverage().backPatch;
         const size_t n = scene->patches().size(), words = (n + 63) / 64;
         EXPECT_EQ(final.stateBytesPerPatch(), double(76 * n + 16 * backs.size() + 20 * words) / double(n)) << name;
-        // The backs are the blocks' insides, which the floor's patch-averaged
-        // light reaches under them, and the light's top, lit by the ceiling.
+        // The backs are the light's top, lit by the ceiling, and the blocks'
+        // insides, which take a trace of light (0.04% of the fronts', docs/performance.md).
         std::map<std::string, size_t> reached;
         for (uint32_t p : backs) ++reached[scene->objects()[scene->patches()[p].object].name];
         for (const auto& [object, count] : reached)
