@@ -139,25 +139,31 @@ void IndirectAverage::giveBacks(SumOf&& sumOf) {
             backPatch[out] = p;
             back[out] = sumOf(p);
         }
+        m_hasBack[w] |= m_newBacks[w];
         m_newBacks[w] = 0;
     }
-    RB_CHECK(out == i && indexBacks());
+    RB_CHECK(out == i);
+    countBacks();
 }
 
-bool IndirectAverage::indexBacks() {
-    if (back.size() != backPatch.size()) return false;
-    m_hasBack.assign((front.size() + 63) / 64, 0);
-    m_backsBefore.assign(m_hasBack.size(), 0);
-    for (size_t k = 0; k < backPatch.size(); ++k) {
-        const uint32_t p = backPatch[k];
-        if (p >= front.size() || (k > 0 && p <= backPatch[k - 1])) return false;
-        m_hasBack[p / 64] |= uint64_t(1) << (p % 64);
-    }
+void IndirectAverage::countBacks() {
+    m_backsBefore.resize(m_hasBack.size());
     uint32_t run = 0;
     for (size_t w = 0; w < m_hasBack.size(); ++w) {
         m_backsBefore[w] = run;
         run += uint32_t(std::popcount(m_hasBack[w]));
     }
+}
+
+bool IndirectAverage::indexBacks() {
+    if (back.size() != backPatch.size()) return false;
+    m_hasBack.assign((front.size() + 63) / 64, 0);
+    for (size_t k = 0; k < backPatch.size(); ++k) {
+        const uint32_t p = backPatch[k];
+        if (p >= front.size() || (k > 0 && p <= backPatch[k - 1])) return false;
+        m_hasBack[p / 64] |= uint64_t(1) << (p % 64);
+    }
+    countBacks();
     return true;
 }
 

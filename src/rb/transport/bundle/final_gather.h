@@ -83,6 +83,8 @@ private:
     /// sumOf(patch), keeping backPatch in order; clears the marks.
     template <class SumOf>
     void giveBacks(SumOf&& sumOf);
+    /// m_backsBefore from m_hasBack.
+    void countBacks();
     std::vector<uint64_t> m_hasBack;     ///< bit i % 64 of word i / 64: patch i has a back sum
     std::vector<uint32_t> m_backsBefore; ///< per word: the backs of the patches before it
     std::vector<uint64_t> m_newBacks;    ///< as m_hasBack: light reached the back this time (add())
