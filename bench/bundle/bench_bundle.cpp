@@ -19,7 +19,9 @@
 namespace rb {
 namespace {
 
-/// A built-in scene at an image resolution; patches 0 = the scene's own tessellation.
+/// A built-in scene at an image resolution, tessellated as `raybundle render`
+/// tessellates it for the method (prepareBundleScene); patches 0 = the
+/// method's own minimum.
 const Scene& builtin(const std::string& name, int patches, int resolution) {
     static std::map<std::tuple<std::string, int, int>, std::unique_ptr<Scene>> cache;
     auto& s = cache[{name, patches, resolution}];
@@ -27,6 +29,7 @@ const Scene& builtin(const std::string& name, int patches, int resolution) {
         LoadOptions lo;
         lo.targetPatches = patches;
         lo.width = lo.height = resolution;
+        prepareBundleScene(lo);
         s = loadScene(name, lo);
     }
     return *s;
