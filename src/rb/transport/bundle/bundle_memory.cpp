@@ -81,7 +81,7 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
                 ? times(fragments, "fragments", double(kExactBytesPerFragmentAtOnce)) + " at once"
                 : times(std::min(fragments, stretch), "fragments", double(kExactBytesPerFragment)) +
                       " at a time, of up to " + std::to_string(int64_t(fragments));
-        const double chunks = std::ceil(patches / double(kPatchChunk));
+        const double chunks = double(maxChunks(size_t(patches)));
         m.add("visibility map (" + what + "; " + formatNumber(n) + "^2 lines)",
               std::max(std::min(fragments, atOnce) * double(kExactBytesPerFragmentAtOnce),
                        std::min(fragments, stretch) * double(kExactBytesPerFragment)) +

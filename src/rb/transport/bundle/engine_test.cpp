@@ -197,6 +197,78 @@ TEST(Engines, ExactGivesTheSameBitsInStretchesAsAtOnce) {
     EXPECT_GT(engines[2]->stretches(), 60);
 }
 
+// A few large patches first (a floor) and many small ones after them: the
+// chunks close by area, so the large ones do not share one task with
+// hundreds of others, and every chunk is consecutive, at most kPatchChunk
+// long, and within 1/kAreaChunks of the area but for its last patch.
+PatchSet floorAndPebbles() {
+    PatchSet s;
+    for (int k = 0; k < 4; ++k)
+        addSquare(s.patches, -2.0f + 2.0f * float(k % 2), -2.0f + 2.0f * float(k / 2), 2.0f, -1, true);
+    Rng layout(29, 1);
+    for (int k = 0; k < 1500; ++k)
+        addSquare(s.patches, -1.5f + 3.0f * layout.next1D(), -1.5f + 3.0f * layout.next1D(), 0.02f,
+                  -0.9f + 1.8f * layout.next1D(), layout.next1D() < 0.5f);
+    finish(s);
+    return s;
+}
+
+TEST(Engines, ChunksCloseByCountOrByArea) {
+    const PatchSet s = floorAndPebbles();
+    const std::vector<uint32_t>& start = s.geometry.chunkStart;
+    ASSERT_GE(start.size(), 2u);
+    EXPECT_EQ(start.front(), 0u);
+    EXPECT_EQ(start.back(), s.patches.size());
+    double total = 0;
+    for (const Patch& p : s.patches) total += double(p.area);
+    for (size_t c = 0; c + 1 < start.size(); ++c) {
+        ASSERT_LT(start[c], start[c + 1]);
+        EXPECT_LE(start[c + 1] - start[c], kPatchChunk);
+        double area = 0;
+        for (uint32_t i = start[c]; i + 1 < start[c + 1]; ++i) area += double(s.patches[i].area);
+        EXPECT_LT(area, total / double(kAreaChunks)) << "chunk " << c;  // open until its last patch
+    }
+    EXPECT_LE(s.geometry.chunks(), maxChunks(s.patches.size()));
+    // The floor's 8 patches (16 m² of 16.6) take a chunk each or so;
+    // by count alone they would share the first chunk with 504 pebbles.
+    EXPECT_LE(start[1], 2u);
+    EXPECT_GT(s.geometry.chunks(), (s.patches.size() + kPatchChunk - 1) / kPatchChunk + 4);
+}
+
+TEST(Engines, ExactGivesTheSameBitsWhateverTheChunks) {
+    // The chunks are only how the work is cut: every I_i sums its
+    // fragments in raster order, and every line sorts by (depth, id), with
+    // the chunks by area, by count alone (as before them), of 7 patches, and
+    // of one, at once and in stretches.
+    PatchSet s = floorAndPebbles();
+    const std::vector<uint32_t> byArea = s.geometry.chunkStart;
+    const auto every = [&](size_t k) {
+        std::vector<uint32_t> start;
+        for (size_t i = 0; i < s.patches.size(); i += k) start.push_back(uint32_t(i));
+        start.push_back(uint32_t(s.patches.size()));
+        return start;
+    };
+    Rng rng(31, 7);
+    for (int r = 0; r < 4; ++r) {
+        Vec3 d = normalize(Vec3(rng.next1D() - 0.5f, rng.next1D() - 0.5f, 0.7f));
+        if (r % 2) d = -d;
+        MapFrame map = makeMapFrame(d, s.geometry.center, s.geometry.radius, 96, kTwoPi * rng.next1D(), rng.next2D());
+        for (size_t fragments : {size_t(1) << 24, size_t(500)}) {
+            s.geometry.chunkStart = byArea;
+            auto reference = makeExactEngine(fragments * kExactBytesPerFragment);
+            const PatchIncoming first = run(*reference, s, map, Rgb(0.4f), true);
+            for (size_t k : {kPatchChunk, size_t(7), size_t(1)}) {
+                s.geometry.chunkStart = every(k);
+                auto engine = makeExactEngine(fragments * kExactBytesPerFragment);
+                const PatchIncoming in = run(*engine, s, map, Rgb(0.4f), true);
+                EXPECT_EQ(engine->stretches(), reference->stretches());
+                EXPECT_TRUE(in.plus == first.plus && in.minus == first.minus)
+                    << "chunks of " << k << ", budget " << fragments << ", direction " << r;
+            }
+        }
+    }
+}
+
 // On whole scenes the painter's centroid order is wrong only where patches
 // overlap in depth along d (contacts, intersections), so with the same seed,
 // directions and raster shifts as the exact engine its image differs by that

@@ -101,8 +101,9 @@ struct Stretch {
     int row0, row1;       ///< rows [row0, row1) that it touches
     int cellRows;         ///< rows per cell from row0; 0: cells are pixels [cell0, cell0 + cells) of row0
     int cell0, cells;
-    std::vector<uint32_t>* table;          ///< counts per chunk (stride N), cells from cell0
+    std::vector<uint32_t>* table;          ///< counts per chunk (`stride` apart), cells from cell0
     const std::vector<uint64_t>* totals;   ///< count per cell over the chunks
+    size_t stride;                         ///< the table's entries per chunk
 };
 
 class ExactEngine final : public VisibilityEngine, public LineIndex {
@@ -116,7 +117,8 @@ public:
         const int n = job.map.n;
         m_n = n;
         const size_t patches = job.geometry.size();
-        m_chunks = (patches + kPatchChunk - 1) / kPatchChunk;
+        m_chunks = job.geometry.chunks();
+        RB_CHECK(job.geometry.chunkStart.back() == patches);
         m_stretches = 0;
         m_gatherSeconds = m_visitSeconds = 0;
         // At once when the last map fitted: an attempt that does not fit
@@ -135,7 +137,9 @@ public:
             uint64_t total = m_rowTotal[size_t(y)];
             int y1 = y + 1;
             while (y1 < n && total + m_rowTotal[size_t(y1)] <= m_budget) total += m_rowTotal[size_t(y1++)];
-            process(job, {size_t(y) * size_t(n), size_t(y1) * size_t(n), y, y1, 1, y, y1 - y, &m_rowCount, &m_rowTotal},
+            process(job,
+                    {size_t(y) * size_t(n), size_t(y1) * size_t(n), y, y1, 1, y, y1 - y, &m_rowCount, &m_rowTotal,
+                     size_t(n)},
                     incoming);
             y = y1;
         }
@@ -188,7 +192,7 @@ private:
     /// map near it is taken at once may depend on the threads' timing; the
     /// result does not).
     bool rasterizeAtOnce(const TransferJob& job, PatchIncoming& incoming) {
-        const size_t n = size_t(m_n), patches = job.geometry.size();
+        const size_t n = size_t(m_n);
         // The lists and the buffers of m_budgetAtOnce fragments fit the
         // budget together; buffers left from larger stretches go first.
         if (m_fragments.capacity() > m_budgetAtOnce || m_entries.capacity() > m_budgetAtOnce) {
@@ -196,7 +200,10 @@ private:
             Buffer<LineHit>().swap(m_entries);
         }
         m_raw.resize(m_chunks);
-        m_rowCount.assign(m_chunks * n, 0);
+        // Cells of a band of rows (the blocks the lines are ordered in): the
+        // copy writes to few places at a time.
+        const size_t bands = (n + kBandRows - 1) / kBandRows;
+        m_rowCount.assign(m_chunks * bands, 0);
         std::atomic<size_t> total{0};
         std::atomic<bool> over{false};
         tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
@@ -204,7 +211,7 @@ private:
             for (size_t c = r.begin(); c != r.end(); ++c) {
                 // Room for the chunk's bounding boxes first, so that the lists
                 // never pass the budget; then what they took.
-                const size_t first = c * kPatchChunk, count = std::min(patches, first + kPatchChunk) - first;
+                const size_t first = job.geometry.chunkStart[c], count = job.geometry.chunkStart[c + 1] - first;
                 size_t bound = 0;
                 for (size_t k = 0; k < count; ++k) {
                     tris[k] = projectTriangle(job.map, job.geometry.patches[first + k].p);
@@ -217,12 +224,12 @@ private:
                 }
                 std::vector<LineFragment>& raw = m_raw[c];
                 raw.clear();
-                uint32_t* bands = m_rowCount.data() + c * n;
+                uint32_t* band = m_rowCount.data() + c * bands;
                 for (size_t k = 0; k < count; ++k) {
                     const uint32_t id = uint32_t(first + k);
                     rasterizeTriangle(tris[k], m_n, 0, m_n, [&](int x, int y, float depth) {
                         raw.push_back({uint32_t(y) * uint32_t(n) + uint32_t(x), depth, id});
-                        ++bands[y / kBandRows];
+                        ++band[y / kBandRows];
                     });
                 }
                 total.fetch_sub(bound - raw.size(), std::memory_order_relaxed);
@@ -233,19 +240,16 @@ private:
             std::vector<std::vector<LineFragment>>().swap(m_raw);  // the stretches take the memory
             return false;
         }
-        // Cells of a band of rows (the blocks the lines are ordered in): the
-        // copy writes to few places at a time.
-        const int bands = (m_n + kBandRows - 1) / kBandRows;
-        m_rowTotal.assign(size_t(bands), 0);
+        m_rowTotal.assign(bands, 0);
         for (size_t c = 0; c < m_chunks; ++c)
-            for (size_t b = 0; b < size_t(bands); ++b) m_rowTotal[b] += m_rowCount[c * n + b];
-        const Stretch s{0, n * n, 0, m_n, kBandRows, 0, bands, &m_rowCount, &m_rowTotal};
+            for (size_t b = 0; b < bands; ++b) m_rowTotal[b] += m_rowCount[c * bands + b];
+        const Stretch s{0, n * n, 0, m_n, kBandRows, 0, int(bands), &m_rowCount, &m_rowTotal, bands};
         layOut(s, m_budgetAtOnce);
         const size_t bandPixels = size_t(kBandRows) * n;
         tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
             std::vector<uint32_t> cursor;
             for (size_t c = r.begin(); c != r.end(); ++c) {
-                const uint32_t* start = m_rowCount.data() + c * n;
+                const uint32_t* start = m_rowCount.data() + c * bands;
                 cursor.assign(start, start + bands);
                 for (const LineFragment& f : m_raw[c]) m_fragments[cursor[f.pixel / bandPixels]++] = f;
             }
@@ -268,7 +272,7 @@ private:
             for (size_t c = r.begin(); c != r.end(); ++c) {
                 uint32_t* count = m_rowCount.data() + c * n;
                 RowRange chunkRows;
-                for (size_t i = c * kPatchChunk, hi = std::min(patches, i + kPatchChunk); i < hi; ++i) {
+                for (size_t i = job.geometry.chunkStart[c], hi = job.geometry.chunkStart[c + 1]; i < hi; ++i) {
                     RowRange rows;
                     rasterizeTriangle(projectTriangle(job.map, job.geometry.patches[i].p), m_n, 0, m_n,
                                       [&](int, int y, float) {
@@ -313,7 +317,7 @@ private:
             int x1 = x + 1;
             while (x1 < m_n && total + m_pixelTotal[size_t(x1)] <= m_budget) total += m_pixelTotal[size_t(x1++)];
             process(job,
-                    {row + size_t(x), row + size_t(x1), y, y + 1, 0, x, x1 - x, &m_pixelCount, &m_pixelTotal},
+                    {row + size_t(x), row + size_t(x1), y, y + 1, 0, x, x1 - x, &m_pixelCount, &m_pixelTotal, n},
                     incoming);
             x = x1;
         }
@@ -322,7 +326,7 @@ private:
     /// Calls f(triangle, id) for the patches of chunk c with fragments in rows [row0, row1).
     template <class F>
     void eachPatchIn(const TransferJob& job, size_t c, int row0, int row1, F&& f) const {
-        for (size_t i = c * kPatchChunk, hi = std::min(job.geometry.size(), i + kPatchChunk); i < hi; ++i)
+        for (size_t i = job.geometry.chunkStart[c], hi = job.geometry.chunkStart[c + 1]; i < hi; ++i)
             if (m_patchRows[i].meets(row0, row1)) f(projectTriangle(job.map, job.geometry.patches[i].p), uint32_t(i));
     }
 
@@ -338,12 +342,11 @@ private:
     /// up to `most` fragments.
     void layOut(const Stretch& s, size_t most) {
         ++m_stretches;
-        const size_t n = size_t(m_n);
         m_chunkBegin.resize(m_chunks + 1);
         size_t run = 0;
         for (size_t c = 0; c < m_chunks; ++c) {
             m_chunkBegin[c] = run;
-            uint32_t* cell = s.table->data() + c * n + size_t(s.cell0);
+            uint32_t* cell = s.table->data() + c * s.stride + size_t(s.cell0);
             for (int k = 0; k < s.cells; ++k) {
                 const uint32_t count = cell[k];
                 cell[k] = uint32_t(run);
@@ -395,7 +398,7 @@ private:
             std::vector<uint32_t> cursor;
             for (size_t c = r.begin(); c != r.end(); ++c) {
                 if (m_chunkBegin[c] == m_chunkBegin[c + 1]) continue;
-                const uint32_t* start = s.table->data() + c * n + size_t(s.cell0);
+                const uint32_t* start = s.table->data() + c * s.stride + size_t(s.cell0);
                 cursor.assign(start, start + s.cells);
                 RB_CHECK(s.cellRows <= 1);
                 const bool rowCells = s.cellRows == 1;
@@ -429,7 +432,7 @@ private:
         const size_t cellPixels = s.cellRows > 0 ? size_t(s.cellRows) * n : 1;
         const size_t q0 = size_t(k0) * cellPixels, q1 = std::min(size_t(k1) * cellPixels, s.end - s.begin);
         const auto fragments = [&](size_t c) {
-            const uint32_t* start = s.table->data() + c * n + size_t(s.cell0);
+            const uint32_t* start = s.table->data() + c * s.stride + size_t(s.cell0);
             const size_t b = start[k0], e = k1 < s.cells ? start[k1] : m_chunkBegin[c + 1];
             return std::span<LineFragment>(m_fragments).subspan(b, e - b);
         };

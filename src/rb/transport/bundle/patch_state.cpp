@@ -1,6 +1,7 @@
 #include "rb/transport/bundle/patch_state.h"
 
 #include "rb/core/check.h"
+#include "rb/transport/bundle/visibility_engine.h"
 
 namespace rb {
 
@@ -21,6 +22,18 @@ PatchGeometry PatchGeometry::build(std::span<const Patch> patches) {
     if (!bounds.empty()) {
         g.center = bounds.center();
         g.radius = bounds.boundingRadius();
+    }
+    double total = 0;
+    for (const Patch& p : patches) total += double(p.area);
+    const double most = total / double(kAreaChunks);
+    g.chunkStart.push_back(0);
+    double area = 0;
+    for (size_t i = 0; i < patches.size(); ++i) {
+        area += double(patches[i].area);
+        if (i + 1 - g.chunkStart.back() == kPatchChunk || area >= most || i + 1 == patches.size()) {
+            g.chunkStart.push_back(uint32_t(i + 1));
+            area = 0;
+        }
     }
     return g;
 }

@@ -72,6 +72,14 @@ struct PatchGeometry {
     std::vector<BundleMaterial> materials;
     Vec3 center;                      ///< bounding sphere of all patches
     float radius = 0;
+    /// The exact engine's tasks: chunk c is patches [chunkStart[c],
+    /// chunkStart[c + 1]), consecutive, at most kPatchChunk of them and
+    /// closed once they hold 1/kAreaChunks of the scene's area
+    /// (visibility_engine.h). A task's fragments grow with its area, so
+    /// that one large object (the flake's floor, the first 524 patches)
+    /// would otherwise give one task most of the map's work.
+    std::vector<uint32_t> chunkStart;
+    size_t chunks() const { return chunkStart.empty() ? 0 : chunkStart.size() - 1; }
 
     size_t size() const { return patches.size(); }
     /// Patch i's geometric frame (z = ng), rebuilt from its normal where it is

@@ -11,7 +11,7 @@ namespace rb {
 void gatherIncoming(const TransferJob& job, std::span<const LineFragment> frags, std::span<const size_t> chunkBegin,
                     bool firstStretch, bool lastStretch, PatchIncoming& incoming) {
     const size_t n = job.geometry.size();
-    const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
+    const size_t chunks = job.geometry.chunks();
     RB_CHECK(chunkBegin.size() == chunks + 1);
     if (firstStretch) {
         incoming.plus.resize(n);
@@ -23,7 +23,7 @@ void gatherIncoming(const TransferJob& job, std::span<const LineFragment> frags,
     const float scale = float(job.map.pixelArea());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t c = r.begin(); c != r.end(); ++c) {
-            const size_t lo = c * kPatchChunk, hi = std::min(n, lo + kPatchChunk);
+            const size_t lo = job.geometry.chunkStart[c], hi = job.geometry.chunkStart[c + 1];
             Rgb* Iplus = incoming.plus.data();
             Rgb* Iminus = incoming.minus.data();
             if (firstStretch) {

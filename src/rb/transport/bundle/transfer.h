@@ -27,7 +27,7 @@ inline constexpr size_t kExactBytesPerFragmentAtOnce = kExactBytesPerFragment + 
 
 /// The transfer along the lines of one stretch of the map:
 /// frags[chunkBegin[c], chunkBegin[c + 1]) are the stretch's fragments of the
-/// patches of chunk c (kPatchChunk patches each), each patch's in raster
+/// patches of chunk c (PatchGeometry::chunkStart), each patch's in raster
 /// order (row by row, x increasing). Per chunk (in parallel, writing only its
 /// own patches):
 ///   I_i(-d) += Σ_{fragments of i} L_pred(+d)   (environment if no pred)

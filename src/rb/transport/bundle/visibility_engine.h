@@ -104,6 +104,14 @@ std::unique_ptr<VisibilityEngine> makePainterEngine();
 
 /// Patches per parallel task; fixed, so that results do not depend on threads.
 inline constexpr size_t kPatchChunk = 512;
+/// The exact engine's chunks close at 1/kAreaChunks of the scene's area
+/// (PatchGeometry::chunkStart), so that no task holds much more than that
+/// share of a map's fragments: two per core at 16 cores. Finer chunks cost
+/// their tasks' overhead on few cores (128 made the flake's transfer 25%
+/// slower on two) and bring nothing there.
+inline constexpr size_t kAreaChunks = 32;
+/// Chunks of `patches` patches at most: by count, and by area.
+inline constexpr size_t maxChunks(size_t patches) { return (patches + kPatchChunk - 1) / kPatchChunk + kAreaChunks; }
 /// Raster rows per task of the exact engine's per-line ordering.
 inline constexpr int kBandRows = 16;
 /// Marks "no patch": the line leaves the scene on that side.
