@@ -26,8 +26,11 @@ std::shared_ptr<const Bsdf> makeBsdf(const MaterialDesc& m) {
     return nullptr;
 }
 
-std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& options) {
-    const std::vector<InputTriangle> tris = triangulate(desc);
+std::unique_ptr<Scene> buildScene(SceneDesc desc, const LoadOptions& options) {
+    std::vector<InputTriangle> tris = triangulate(desc);
+    std::vector<SceneObject> objects;
+    for (const MeshDesc& m : desc.meshes) objects.push_back(SceneObject{m.name});
+    std::vector<MeshDesc>().swap(desc.meshes);
     const FileLoc where{desc.source.empty() ? desc.name : desc.source};
     if (tris.empty()) throw InputError(where, "scene is empty: no (non-degenerate) triangles");
     // Areas and squared distances are floats: beyond ~1e15 units they overflow
@@ -37,7 +40,7 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
         for (const Vec3& p : t.p)
             for (int a = 0; a < 3; ++a)
                 if (!(std::fabs(p[a]) <= kMaxCoordinate))
-                    throw InputError(where, "object \"" + desc.meshes.at(t.object).name +
+                    throw InputError(where, "object \"" + objects.at(t.object).name +
                                                 "\" reaches beyond 1e15 scene units after its transform; scale the "
                                                 "scene down");
 
@@ -79,15 +82,14 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
         if (!shortfall.empty()) throw InputError(where, shortfall);
     }
     std::vector<Patch> patches = subdivide(tris, maxEdge);
+    const size_t inputTriangles = tris.size();
+    std::vector<InputTriangle>().swap(tris);
     if (options.splitContacts) patches = splitAtContacts(patches);
     if (patches.empty()) throw InputError(where, "scene is empty: no patches");
 
     std::vector<Material> materials;
     materials.reserve(desc.materials.size());
     for (const MaterialDesc& m : desc.materials) materials.push_back(Material{m.name, makeBsdf(m), m.emission});
-
-    std::vector<SceneObject> objects;
-    for (const MeshDesc& m : desc.meshes) objects.push_back(SceneObject{m.name});
 
     const auto resized = [&](CameraDesc cam) {
         if (options.width > 0) cam.width = options.width;
@@ -99,7 +101,7 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc, const LoadOptions& opti
                                          std::move(objects), std::move(patches), desc.environment);
     if (!desc.camera) scene->setCamera(resized(chooseDefaultView(*scene)));
     scene->setWarnings(desc.warnings);
-    scene->setInputTriangles(tris.size());
+    scene->setInputTriangles(inputTriangles);
     scene->setRenderHints(desc.render);
     return scene;
 }
