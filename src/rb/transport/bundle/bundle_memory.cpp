@@ -40,8 +40,8 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     const bool finalGather = options.finalGather != BundleOptions::FinalGatherMode::Off;
     if (finalGather) perPatch += 12 + 16 + 20.0 / 64;
     if (finalGather && options.scheme == BundleOptions::Scheme::DStep) perPatch += 24;
-    // The eye's deferred sums, its side and its place in the list (EyeEstimator; a bound).
-    if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 24 + 1 + 4;
+    // The eye's side of each patch (EyeEstimator; its deferred sums below).
+    if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 1;
     // A diffuse patch's second side's sum (12 B), where it is lit on both,
     // and a kept sample's emitter (4 B), where their Le differ (DirectAverage;
     // a bound: the slot itself is in kBundleBytesPerPatch).
@@ -50,6 +50,15 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
 
     const double pixels = double(size.width) * double(size.height);
     const double samples = double(options.eyeSamplesPerPixel);
+    // The samples per pixel one estimate reads.
+    const double k =
+        options.eyeSamplesPerIteration > 0 ? std::min(samples, double(options.eyeSamplesPerIteration)) : samples;
+    if (options.eye == BundleOptions::EyeEstimate::Phong) {
+        // The deferred patches' sums and their list (24 + 4 B each): deferral
+        // runs only where they are at most the samples an estimate reads (a bound).
+        const double deferred = std::min(patches, pixels * k);
+        m.add("eye's deferred patches (" + times(deferred, "patches", 28) + ")", deferred * 28);
+    }
     // A sample, its sub-pixel cell (ItemBuffer::strata) and its deferred slot
     // (EyeEstimator; a bound).
     constexpr size_t perSample = sizeof(ItemSample) + sizeof(uint8_t) + sizeof(uint32_t);
@@ -88,9 +97,6 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
                   n * n * 4 + 2 * chunks * n * 4 + 2 * n * 8 + patches * 8);
         if (options.gather == BundleOptions::Gather::Line && options.eye == BundleOptions::EyeEstimate::Phong) {
             // The gather pass's points, while the transfer shows them its lines.
-            const double k = options.eyeSamplesPerIteration > 0
-                                 ? std::min(samples, double(options.eyeSamplesPerIteration))
-                                 : samples;
             m.add("line gather (" + times(pixels * k, "points", double(PointGathers::kBytesPerPoint)) + ")",
                   pixels * k * double(PointGathers::kBytesPerPoint));
         }

@@ -98,7 +98,7 @@ void EyeEstimator::findDeferrable() {
     m_patchSide = std::move(side);
     m_deferrable = std::move(deferrable);
     m_slot.assign(m_items.samples.size(), kNotDeferred);
-    m_pending.assign(3 * (n + 1), 0.0);
+    m_pending.assign(3 * (m_deferrable.size() + 1), 0.0);
     m_perPixel.assign(size_t(m_items.samplesPerPixel), {});
     for (int layer = 0; layer < m_items.samplesPerPixel; ++layer) classify(layer);
 }
@@ -120,7 +120,10 @@ void EyeEstimator::classify(int layer) {
             const float cosEye = s.cosEye();
             const bool side = cosEye != 0 && (cosEye > 0) == ((code & kPositiveSide) != 0);
             const bool front = !emits || (dot(s.toEye, m_geometry.normals[s.patch]) > 0) == ((code & kFront) != 0);
-            if (side && front) slot = s.patch + 1;
+            if (side && front) {
+                const auto at = std::lower_bound(m_deferrable.begin(), m_deferrable.end(), s.patch);
+                slot = uint32_t(at - m_deferrable.begin()) + 1;
+            }
         }
         m_slot[first + p] = slot;
         if (slot == kNotDeferred) perPixel.push_back(uint32_t(p));
@@ -140,7 +143,7 @@ void EyeEstimator::accumulateDeferred(const PatchIncoming& incoming, Vec3 d, flo
             const float side = (code & kPositiveSide) ? 1.0f : -1.0f;
             P += lambertReflected(m, dot(m_geometry.patches[i].n[0], d) * side, incoming.minus[i], incoming.plus[i],
                                   weight, twoWay);
-            double* q = &m_pending[3 * (size_t(i) + 1)];
+            double* q = &m_pending[3 * (k + 1)];
             q[0] += double(P.r);
             q[1] += double(P.g);
             q[2] += double(P.b);

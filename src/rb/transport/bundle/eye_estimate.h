@@ -158,9 +158,11 @@ private:
     uint64_t m_seed;
     int64_t m_retraces = 0;  ///< retraces the item buffer has had
     PointGathers m_lineGathers;           ///< the gather pass's points, sample j of pixel p at p·k + j
-    // Deferred samples (accumulate()). Slot 0 is the environment, slot i + 1
-    // patch i; m_pending holds each slot's sum of its estimates since the
-    // last flush.
+    // Deferred samples (accumulate()). Slot 0 is the environment, slot k + 1
+    // the k-th deferrable patch (m_deferrable[k]); m_pending holds each
+    // slot's sum of its estimates since the last flush. By rank, not by
+    // patch: the flake defers its two lamps' few patches, and 24 B for
+    // every patch were 22 MB of its 914k-patch depth-4 version.
     static constexpr uint32_t kNotDeferred = UINT32_MAX;
     bool m_defer = false;                 ///< false: every sample per pixel, as without deferral
     std::vector<int8_t> m_patchSide;      ///< per patch: 0 not deferrable, else the eye's side of its constant normal
