@@ -110,8 +110,8 @@ inline constexpr size_t kPatchChunk = 512;
 /// their tasks' overhead on few cores (128 made the flake's transfer 25%
 /// slower on two) and bring nothing there.
 inline constexpr size_t kAreaChunks = 32;
-/// Chunks of `patches` patches at most: by count, and by area.
-inline constexpr size_t maxChunks(size_t patches) { return (patches + kPatchChunk - 1) / kPatchChunk + kAreaChunks; }
+/// Chunks of `patches` patches at most: those closed by count, by area, and the last.
+inline constexpr size_t maxChunks(size_t patches) { return patches / kPatchChunk + kAreaChunks + 1; }
 /// Raster rows per task of the exact engine's per-line ordering.
 inline constexpr int kBandRows = 16;
 /// Marks "no patch": the line leaves the scene on that side.
