@@ -18,6 +18,7 @@
 #include "rb/core/rgb.h"
 #include "rb/core/vec.h"
 
+#include <cmath>
 #include <optional>
 #include <span>
 #include <string>
@@ -45,9 +46,27 @@ public:
     }
     /// Solid-angle density with which sample(wo, ...) returns wi.
     virtual float pdfW(Vec3 wi, Vec3 wo) const = 0;
-    /// Draws wi for a given wo. uLobe picks among lobes (reflect/refract, diffuse/specular).
+    /// Draws wi for a given wo. uLobe picks among lobes (reflect/refract,
+    /// diffuse/specular). By default sampleDirection() and weigh().
     virtual std::optional<BsdfSample> sample(Vec3 wo, float uLobe, Vec2 u,
-                                             TransportMode mode = TransportMode::Radiance) const = 0;
+                                             TransportMode mode = TransportMode::Radiance) const {
+        const std::optional<Vec3> wi = sampleDirection(wo, uLobe, u);
+        return wi ? weigh(*wi, wo, mode) : std::nullopt;
+    }
+    /// The wi that sample() draws, before its weight: a caller that may drop
+    /// the sample for where wi leads (the eye's BSDF rays that miss every
+    /// shadow emitter) then pays for f and its density only where it keeps
+    /// it, with weigh(). nullopt where no direction is drawn.
+    virtual std::optional<Vec3> sampleDirection(Vec3 wo, float uLobe, Vec2 u) const = 0;
+    /// sample()'s weight and density for a wi that sampleDirection() drew:
+    /// f(wi, wo) |cos θi| / pdfW(wi, wo), nullopt where the density is 0.
+    /// The same bits as sample() wherever that is not overridden (Lambert's
+    /// gives f|cos|/pdf as ρ exactly).
+    std::optional<BsdfSample> weigh(Vec3 wi, Vec3 wo, TransportMode mode = TransportMode::Radiance) const {
+        const float pdf = pdfW(wi, wo);
+        if (!(pdf > 0)) return std::nullopt;
+        return BsdfSample{wi, eval(wi, wo, mode) * (std::fabs(wi.z) / pdf), pdf};
+    }
     /// Directional albedo a(wo) = ∫ f(wi, wo) |cos θi| dwi, per channel, ≤ 1.
     /// For transmitting BSDFs f is the Importance-mode one here: a(wo) is the
     /// fraction of the power arriving from wo that is scattered (the

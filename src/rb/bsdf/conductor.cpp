@@ -65,7 +65,8 @@ public:
         return m_ggx.g1(wo) * m_ggx.d(h) / (4.0f * wo.z);
     }
 
-    std::optional<BsdfSample> sample(Vec3 wo, float, Vec2 u, TransportMode mode) const override {
+    // sample()'s weight is weigh()'s, from eval()/pdfW() themselves, so the three stay consistent.
+    std::optional<Vec3> sampleDirection(Vec3 wo, float, Vec2 u) const override {
         if (wo.z == 0) return std::nullopt;
         float s = std::copysign(1.0f, wo.z);
         Vec3 woUp(wo.x, wo.y, wo.z * s);
@@ -73,10 +74,7 @@ public:
         Vec3 wi = reflect(woUp, m);
         if (wi.z <= 0) return std::nullopt;
         wi.z *= s;
-        // Weight from eval()/pdfW() themselves, so the three stay consistent.
-        float pdf = pdfW(wi, wo);
-        if (!(pdf > 0)) return std::nullopt;
-        return BsdfSample{wi, eval(wi, wo, mode) * (std::fabs(wi.z) / pdf), pdf};
+        return wi;
     }
 
     // Negating both directions negates the tangential parts of wi, wo and h

@@ -72,7 +72,7 @@ public:
         return (1.0f - g.fresnel) * dm * dwmDwi;
     }
 
-    std::optional<BsdfSample> sample(Vec3 wo, float uLobe, Vec2 u, TransportMode mode) const override {
+    std::optional<Vec3> sampleDirection(Vec3 wo, float uLobe, Vec2 u) const override {
         if (wo.z == 0) return std::nullopt;
         Vec3 m = m_ggx.sampleVisible(wo, u);
         float fr = fresnelDielectric(dot(wo, m), m_eta);
@@ -83,9 +83,7 @@ public:
         } else {
             if (!refract(wo, m, m_eta, wi) || wi.z * wo.z >= 0) return std::nullopt;
         }
-        float pdf = pdfW(wi, wo);
-        if (!(pdf > 0)) return std::nullopt;
-        return BsdfSample{wi, eval(wi, wo, mode) * (std::fabs(wi.z) / pdf), pdf};
+        return wi;
     }
 
     Rgb albedo(Vec3 wo) const override {

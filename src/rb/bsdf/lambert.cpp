@@ -22,14 +22,18 @@ public:
         return wi.z * wo.z > 0 ? std::fabs(wi.z) * kInvPi : 0.0f;
     }
 
-    std::optional<BsdfSample> sample(Vec3 wo, float, Vec2 u, TransportMode) const override {
+    std::optional<BsdfSample> sample(Vec3 wo, float uLobe, Vec2 u, TransportMode) const override {
+        const std::optional<Vec3> wi = sampleDirection(wo, uLobe, u);
+        // f|cos|/pdf = ρ exactly for cosine sampling.
+        return wi ? std::optional<BsdfSample>(BsdfSample{*wi, m_rho, std::fabs(wi->z) * kInvPi}) : std::nullopt;
+    }
+
+    std::optional<Vec3> sampleDirection(Vec3 wo, float, Vec2 u) const override {
         if (wo.z == 0) return std::nullopt;
         Vec3 wi = cosineHemisphere(u);
         if (wi.z <= 0) return std::nullopt;  // measure-zero rim of the disk map
-        float pdf = wi.z * kInvPi;
         wi.z = std::copysign(wi.z, wo.z);
-        // f|cos|/pdf = ρ exactly for cosine sampling.
-        return BsdfSample{wi, m_rho, pdf};
+        return wi;
     }
 
     Rgb albedo(Vec3) const override { return m_rho; }

@@ -71,7 +71,7 @@ public:
         return (1.0f - m_pSpec) * std::fabs(wi.z) * kInvPi + m_pSpec * spec;
     }
 
-    std::optional<BsdfSample> sample(Vec3 wo, float uLobe, Vec2 u, TransportMode mode) const override {
+    std::optional<Vec3> sampleDirection(Vec3 wo, float uLobe, Vec2 u) const override {
         if (wo.z == 0) return std::nullopt;
         Vec3 wi;
         if (uLobe < m_pSpec) {
@@ -89,9 +89,7 @@ public:
             if (wi.z <= 0) return std::nullopt;
             wi.z = std::copysign(wi.z, wo.z);
         }
-        float pdf = pdfW(wi, wo);
-        if (!(pdf > 0)) return std::nullopt;
-        return BsdfSample{wi, eval(wi, wo, mode) * (std::fabs(wi.z) / pdf), pdf};
+        return wi;
     }
 
     // cos α and the side test are sums of products of pairs of components.

@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <optional>
+
 namespace rb {
 namespace {
 
@@ -137,6 +140,36 @@ TEST(Sampling, WeightIsEvalTimesCosineOverPdf) {
                 }
             }
             EXPECT_GT(valid, 10000) << c.name;
+        }
+    }
+}
+
+// The eye's BSDF rays draw the direction first and weigh only those that
+// reach an emitter: sample() must be exactly those two steps, its wi, weight
+// and density to the bit (Lambert's weight is ρ itself, its direction and
+// density the steps'), and none where the direction is none.
+TEST(Sampling, SampleIsSampleDirectionThenWeigh) {
+    Rng rng(9);
+    for (const auto& c : test::allBsdfCases()) {
+        for (TransportMode mode : {TransportMode::Radiance, TransportMode::Importance}) {
+            int drawn = 0, mismatches = 0;
+            for (int i = 0; i < 20000; ++i) {
+                const Vec3 wo = kWos[i % kNumWo];
+                const float uLobe = rng.next1D();
+                const Vec2 u = rng.next2D();
+                const std::optional<BsdfSample> whole = c.bsdf->sample(wo, uLobe, u, mode);
+                const std::optional<Vec3> wi = c.bsdf->sampleDirection(wo, uLobe, u);
+                const std::optional<BsdfSample> steps = wi ? c.bsdf->weigh(*wi, wo, mode) : std::nullopt;
+                ASSERT_EQ(whole.has_value(), steps.has_value()) << c.name;
+                if (!whole) continue;
+                ++drawn;
+                const bool lambert = c.bsdf->isDiffuse();
+                mismatches += std::memcmp(&whole->wi, &steps->wi, sizeof(Vec3)) != 0 ||
+                              std::memcmp(&whole->pdfW, &steps->pdfW, sizeof(float)) != 0 ||
+                              (!lambert && std::memcmp(&whole->weight, &steps->weight, sizeof(Rgb)) != 0);
+            }
+            EXPECT_EQ(mismatches, 0) << c.name;
+            EXPECT_GT(drawn, 10000) << c.name;
         }
     }
 }

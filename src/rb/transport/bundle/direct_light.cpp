@@ -319,16 +319,22 @@ template <size_t kBatch>
 void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples, std::span<const Vec3> uLight,
                                      Rng& rng, std::span<Rgb> out) const {
     RB_CHECK(samples.size() == uLight.size() && samples.size() == out.size());
-    // What a sample's rays add if they get through: the NEE term, and the BSDF
-    // sample's weight and density with the point it leaves from.
+    // What a sample's rays add if they get through: the NEE term with the
+    // point it leaves from; and the BSDF sample's local directions, whose
+    // weight and density are found only for the rays that reach an emitter.
     struct Pending {
         size_t sample;
         Rgb value;
         Vec3 p;
-        float pdfW;
+    };
+    struct PendingBsdf {
+        size_t sample;
+        Vec3 p, wi, wo;
+        const Bsdf* f;
     };
     Ray shadowRays[kBatch], bsdfRays[kBatch];
-    Pending nee[kBatch], bsdf[kBatch];
+    Pending nee[kBatch];
+    PendingBsdf bsdf[kBatch];
     uint8_t blocked[kBatch];
     std::optional<Hit> hits[kBatch];
     for (size_t first = 0; first < samples.size(); first += kBatch) {
@@ -353,7 +359,7 @@ void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples,
                     Rgb f = evalBsdf(m, wi, wo);
                     if (!f.isBlack()) {
                         float weight = m.diffuse ? 1.0f : powerHeuristic(e.pdfW, m.bsdf->pdfW(wi, wo));
-                        nee[shadows] = {i, e.Le * f * (std::fabs(wi.z) * weight / e.pdfW), p, 0.0f};
+                        nee[shadows] = {i, e.Le * f * (std::fabs(wi.z) * weight / e.pdfW), p};
                         shadowRays[shadows++] = spawnRayTo(p, patch.ng, e.sample.p, e.sample.n);
                     }
                 }
@@ -362,11 +368,11 @@ void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples,
             // BSDF sampling: finds the highlights that area sampling misses on glossy lobes.
             float uLobe = rng.next1D();
             Vec2 uDir = rng.next2D();
-            std::optional<BsdfSample> bs = m.bsdf->sample(wo, uLobe, uDir);
-            if (!bs || !(bs->pdfW > 0) || bs->weight.isBlack()) continue;
-            Vec3 wi = frame.toWorld(bs->wi);
-            if (!sidesAgree(wi, patch.ng, bs->wi.z)) continue;
-            bsdf[bsdfs] = {i, bs->weight, p, bs->pdfW};
+            const std::optional<Vec3> local = m.bsdf->sampleDirection(wo, uLobe, uDir);
+            if (!local) continue;
+            Vec3 wi = frame.toWorld(*local);
+            if (!sidesAgree(wi, patch.ng, local->z)) continue;
+            bsdf[bsdfs] = {i, p, *local, wo, m.bsdf};
             bsdfRays[bsdfs++] = spawnRay(p, patch.ng, wi);
         }
         const RayCaster& rays = m_scene.rays();
@@ -380,12 +386,17 @@ void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples,
         m_emitterRays->intersect(std::span<const Ray>(bsdfRays, bsdfs), std::span<std::optional<Hit>>(hits, bsdfs),
                                  RayCaster::Coherence::Incoherent);
         Rgb Le[kBatch];
+        BsdfSample weighed[kBatch];
         size_t reaching = 0;
         for (size_t j = 0; j < bsdfs; ++j) {
             if (!hits[j]) continue;
             const uint32_t light = m_sampler.patchIndices()[hits[j]->patch];
             Le[reaching] = m_scene.emitted(light, -bsdfRays[j].d);
             if (Le[reaching].isBlack()) continue;  // its back
+            // sample()'s weight, so that the bits are as if it had been drawn whole.
+            const std::optional<BsdfSample> bs = bsdf[j].f->weigh(bsdf[j].wi, bsdf[j].wo);
+            if (!bs || bs->weight.isBlack()) continue;
+            weighed[reaching] = *bs;
             bsdf[reaching] = bsdf[j];
             hits[reaching] = Hit{light, hits[j]->t, hits[j]->bary};
             shadowRays[reaching++] = stopShortOf(bsdfRays[j], hits[j]->t);
@@ -403,7 +414,7 @@ void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples,
             float dist2 = lengthSquared(toP);
             float cosLight = dot(toP, light.ng) / std::sqrt(dist2);
             float pdfLight = cosLight > 0 ? m_sampler.pdfA(hit->patch) * dist2 / cosLight : 0.0f;
-            out[bsdf[j].sample] += Le[j] * bsdf[j].value * powerHeuristic(bsdf[j].pdfW, pdfLight);
+            out[bsdf[j].sample] += Le[j] * weighed[j].weight * powerHeuristic(weighed[j].pdfW, pdfLight);
         }
     }
 }
