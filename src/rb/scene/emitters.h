@@ -58,8 +58,8 @@ struct EmitterConnection {
 
 /// Samples a point on `sampler`'s emitters as seen from p and converts its area
 /// density to solid angle; invalid (pdfW = 0) when the point shows its back or
-/// coincides with p. Visibility is not tested (the caller traces the shadow ray
-/// only when the BSDF is nonzero).
+/// coincides with p. Visibility is not tested: the caller traces the shadow
+/// ray where the BSDF may be nonzero.
 EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, float uPatch, Vec2 uPoint);
 inline EmitterConnection connectToEmitter(const EmitterSampler& sampler, Vec3 p, Rng& rng) {
     float uPatch = rng.next1D();

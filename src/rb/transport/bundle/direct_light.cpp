@@ -319,13 +319,17 @@ template <size_t kBatch>
 void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples, std::span<const Vec3> uLight,
                                      Rng& rng, std::span<Rgb> out) const {
     RB_CHECK(samples.size() == uLight.size() && samples.size() == out.size());
-    // What a sample's rays add if they get through: the NEE term with the
-    // point it leaves from; and the BSDF sample's local directions, whose
-    // weight and density are found only for the rays that reach an emitter.
+    // What a sample's rays need if they get through: the light sample and
+    // the local directions, whose f (and MIS density) is evaluated only for
+    // the shadow rays that are not blocked; and the BSDF sample's local
+    // directions, whose weight and density are found only for the rays that
+    // reach an emitter.
     struct Pending {
         size_t sample;
-        Rgb value;
-        Vec3 p;
+        Rgb Le;
+        float pdfW;
+        Vec3 wi, wo;
+        const BundleMaterial* m;
     };
     struct PendingBsdf {
         size_t sample;
@@ -355,13 +359,10 @@ void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples,
             EmitterConnection e = connectToEmitter(m_sampler, p, uLight[i].x, {uLight[i].y, uLight[i].z});
             if (e.valid()) {
                 Vec3 wi = frame.toLocal(e.wi);
-                if (sidesAgree(e.wi, patch.ng, wi.z)) {
-                    Rgb f = evalBsdf(m, wi, wo);
-                    if (!f.isBlack()) {
-                        float weight = m.diffuse ? 1.0f : powerHeuristic(e.pdfW, m.bsdf->pdfW(wi, wo));
-                        nee[shadows] = {i, e.Le * f * (std::fabs(wi.z) * weight / e.pdfW), p};
-                        shadowRays[shadows++] = spawnRayTo(p, patch.ng, e.sample.p, e.sample.n);
-                    }
+                // An opaque f is 0 across the tangent plane (bsdf.h): no ray there.
+                if (sidesAgree(e.wi, patch.ng, wi.z) && (wi.z * wo.z > 0 || m.bsdf->transmits())) {
+                    nee[shadows] = {i, e.Le, e.pdfW, wi, wo, &m};
+                    shadowRays[shadows++] = spawnRayTo(p, patch.ng, e.sample.p, e.sample.n);
                 }
             }
             if (m.diffuse) continue;
@@ -378,8 +379,14 @@ void DirectLight::eyeDirectInBatches(std::span<const ItemSample* const> samples,
         const RayCaster& rays = m_scene.rays();
         rays.occluded(std::span<const Ray>(shadowRays, shadows), std::span<uint8_t>(blocked, shadows),
                       RayCaster::Coherence::Incoherent);
-        for (size_t j = 0; j < shadows; ++j)
-            if (!blocked[j]) out[nee[j].sample] += nee[j].value;
+        for (size_t j = 0; j < shadows; ++j) {
+            if (blocked[j]) continue;
+            const Pending& q = nee[j];
+            const Rgb f = evalBsdf(*q.m, q.wi, q.wo);
+            if (f.isBlack()) continue;
+            const float weight = q.m->diffuse ? 1.0f : powerHeuristic(q.pdfW, q.m->bsdf->pdfW(q.wi, q.wo));
+            out[q.sample] += q.Le * f * (std::fabs(q.wi.z) * weight / q.pdfW);
+        }
         // A BSDF ray adds only where its closest hit is a shadow emitter (other
         // surfaces' light is in the bundle part): first the emitters alone,
         // then, for the rays that reach one, the scene before that point.
