@@ -194,11 +194,14 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
     }
     const float invCount = average ? 1.0f / float(average->count) : 0.0f;
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
-    // A sampled patch's light point, its BSDF toward ±d and what it receives
-    // if the shadow ray gets through: G = Le s, Le that of emitter patch `lamp`.
+    // A sampled patch's light point, what it receives if the shadow ray gets
+    // through (G = Le s, Le that of emitter patch `lamp`) and its BSDF toward
+    // ±d: evaluated first where no average is kept (a black f casts no ray),
+    // else only for a ray that gets through (a diffuse patch's average needs
+    // no f at all).
     struct Pending {
         size_t patch;
-        Vec3 in;
+        Vec3 in, out1;  ///< the light's and +d's directions, local
         float s;
         uint32_t lamp;
         Rgb G, fp, fm;
@@ -225,8 +228,10 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
                 const bool averaged = average && m.diffuse;
                 if (through && !averaged) {
-                    out.plus[i] = q.fp * q.G;
-                    out.minus[i] = q.fm * q.G;
+                    const Rgb fp = average ? evalBsdf(m, q.in, q.out1) : q.fp;
+                    const Rgb fm = average ? evalBsdf(m, q.in, -q.out1) : q.fm;
+                    out.plus[i] = fp * q.G;
+                    out.minus[i] = fm * q.G;
                 }
                 if (average && !m.diffuse) {
                     average->keep(i, q.in, through ? q.s : 0.0f);
@@ -264,14 +269,14 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 Vec3 x = patch.point(uniformTriangle(rng.next2D()));
                 EmitterConnection e = connectToEmitter(m_sampler, x, rng);
                 if (!e.valid()) {
-                    finish({i, Vec3(), 0.0f, 0, Rgb(), Rgb(), Rgb(), out1.z > 0}, false);
+                    finish({i, Vec3(), out1, 0.0f, 0, Rgb(), Rgb(), Rgb(), out1.z > 0}, false);
                     continue;
                 }
                 const Vec3 in = f.toLocal(e.wi);
-                const Rgb fp = evalBsdf(m, in, out1), fm = evalBsdf(m, in, -out1);
+                const Rgb fp = average ? Rgb() : evalBsdf(m, in, out1), fm = average ? Rgb() : evalBsdf(m, in, -out1);
                 // Le |cos θ_i| / pdfW = Le |cos θ_i| cos θ_l / (d² pdfA)
                 const float s = std::fabs(in.z) / e.pdfW;
-                const Pending q{i, in, s, e.sample.patch, e.Le * s, fp, fm, out1.z > 0};
+                const Pending q{i, in, out1, s, e.sample.patch, e.Le * s, fp, fm, out1.z > 0};
                 // A kept or averaged sample counts even where f is 0 toward ±d
                 // (it serves later directions too), except where it is noise
                 // about 0 (DirectAverage::kUnlit).
