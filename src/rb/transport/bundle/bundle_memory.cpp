@@ -40,8 +40,8 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     const bool finalGather = options.finalGather != BundleOptions::FinalGatherMode::Off;
     if (finalGather) perPatch += 12 + 16 + 20.0 / 64;
     if (finalGather && options.scheme == BundleOptions::Scheme::DStep) perPatch += 24;
-    // The eye's side of each patch (EyeEstimator; its deferred sums below).
-    if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 1;
+    // The eye's side and slot of each patch (EyeEstimator; its deferred sums below).
+    if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 1 + 4;
     // A diffuse patch's second side's sum (12 B), where it is lit on both,
     // and a kept sample's emitter (4 B), where their Le differ (DirectAverage;
     // a bound: the slot itself is in kBundleBytesPerPatch).

@@ -118,7 +118,7 @@ public:
         m_n = n;
         const size_t patches = job.geometry.size();
         m_chunks = job.geometry.chunks();
-        RB_CHECK(job.geometry.chunkStart.back() == patches);
+        RB_CHECK(!job.geometry.chunkStart.empty() && job.geometry.chunkStart.back() == patches);
         m_stretches = 0;
         m_gatherSeconds = m_visitSeconds = 0;
         // At once when the last map fitted: an attempt that does not fit

@@ -97,6 +97,8 @@ void EyeEstimator::findDeferrable() {
     m_defer = true;
     m_patchSide = std::move(side);
     m_deferrable = std::move(deferrable);
+    m_patchSlot.assign(n, kNotDeferred);
+    for (size_t k = 0; k < m_deferrable.size(); ++k) m_patchSlot[m_deferrable[k]] = uint32_t(k) + 1;
     m_slot.assign(m_items.samples.size(), kNotDeferred);
     m_pending.assign(3 * (m_deferrable.size() + 1), 0.0);
     m_perPixel.assign(size_t(m_items.samplesPerPixel), {});
@@ -120,10 +122,7 @@ void EyeEstimator::classify(int layer) {
             const float cosEye = s.cosEye();
             const bool side = cosEye != 0 && (cosEye > 0) == ((code & kPositiveSide) != 0);
             const bool front = !emits || (dot(s.toEye, m_geometry.normals[s.patch]) > 0) == ((code & kFront) != 0);
-            if (side && front) {
-                const auto at = std::lower_bound(m_deferrable.begin(), m_deferrable.end(), s.patch);
-                slot = uint32_t(at - m_deferrable.begin()) + 1;
-            }
+            if (side && front) slot = m_patchSlot[s.patch];
         }
         m_slot[first + p] = slot;
         if (slot == kNotDeferred) perPixel.push_back(uint32_t(p));
@@ -212,7 +211,7 @@ size_t EyeEstimator::bytes() const {
     size_t perPixel = 0;
     for (const auto& l : m_perPixel) perPixel += l.capacity();
     return m_items.samples.capacity() * sizeof(ItemSample) + m_items.strata.capacity() + m_patchSide.capacity() +
-           (m_deferrable.capacity() + m_slot.capacity() + perPixel) * sizeof(uint32_t) +
+           (m_deferrable.capacity() + m_patchSlot.capacity() + m_slot.capacity() + perPixel) * sizeof(uint32_t) +
            m_pending.capacity() * sizeof(double) +
            (m_patchEye.capacity() + m_cornerEye.capacity()) * sizeof(Rgb) +
            (m_cornerStart.capacity() + m_cornerList.capacity()) * sizeof(uint32_t) + m_lineGathers.bytes();

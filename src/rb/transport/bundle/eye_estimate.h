@@ -167,6 +167,7 @@ private:
     bool m_defer = false;                 ///< false: every sample per pixel, as without deferral
     std::vector<int8_t> m_patchSide;      ///< per patch: 0 not deferrable, else the eye's side of its constant normal
     std::vector<uint32_t> m_deferrable;   ///< the patches with m_patchSide ≠ 0, in order
+    std::vector<uint32_t> m_patchSlot;    ///< per patch: its slot where deferrable (classify() reads it per sample)
     std::vector<uint32_t> m_slot;         ///< per item-buffer sample (as samples): its slot, or kNotDeferred
     std::vector<double> m_pending;        ///< r, g, b per slot
     std::vector<std::vector<uint32_t>> m_perPixel;  ///< per layer, the pixels whose sample is not deferred
