@@ -84,7 +84,7 @@ std::unique_ptr<Scene> buildScene(SceneDesc desc, const LoadOptions& options) {
     std::vector<Patch> patches = subdivide(tris, maxEdge);
     const size_t inputTriangles = tris.size();
     std::vector<InputTriangle>().swap(tris);
-    if (options.splitContacts) patches = splitAtContacts(patches);
+    if (options.splitContacts) patches = splitAtContacts(std::move(patches));
     if (patches.empty()) throw InputError(where, "scene is empty: no patches");
 
     std::vector<Material> materials;

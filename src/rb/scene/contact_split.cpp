@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <span>
 
 namespace rb {
@@ -130,21 +131,50 @@ private:
 
 }  // namespace
 
-std::vector<Patch> splitAtContacts(const std::vector<Patch>& patches, int maxDepth) {
-    if (patches.empty()) return {};
-    const RayCaster rays{std::span<const Patch>(patches)};
-    const Splitter splitter(rays, patches, maxDepth);
+std::vector<Patch> splitAtContacts(std::vector<Patch> patches, int maxDepth) {
+    if (patches.empty()) return patches;
+    // Few patches straddle a contact, so each chunk keeps only the parts of
+    // the ones it cuts. A copy of every patch per chunk, made in the worker
+    // threads, would also stay resident after the render's set-up as free
+    // space in their malloc arenas (42 MB of the 914k-patch flake's 367 MB,
+    // docs/performance.md).
+    struct Change {
+        size_t patch;
+        std::vector<Patch> parts;  ///< in place of the patch (empty: dropped)
+    };
     constexpr size_t kChunk = 256;
-    std::vector<std::vector<Patch>> chunks((patches.size() + kChunk - 1) / kChunk);
-    tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
-        const size_t end = std::min(patches.size(), (c + 1) * kChunk);
-        for (size_t i = c * kChunk; i < end; ++i) splitter.cut(patches[i], 0, chunks[c]);
-    });
+    std::vector<std::vector<Change>> changes((patches.size() + kChunk - 1) / kChunk);
+    {
+        const RayCaster rays{std::span<const Patch>(patches)};
+        const Splitter splitter(rays, patches, maxDepth);
+        tbb::parallel_for(size_t(0), changes.size(), [&](size_t c) {
+            const size_t end = std::min(patches.size(), (c + 1) * kChunk);
+            std::vector<Patch> parts;
+            for (size_t i = c * kChunk; i < end; ++i) {
+                parts.clear();
+                splitter.cut(patches[i], 0, parts);
+                const bool whole = parts.size() == 1 && std::memcmp(&parts[0], &patches[i], sizeof(Patch)) == 0;
+                if (!whole) changes[c].push_back({i, parts});
+            }
+        });
+    }  // the probes' BVH goes before the copy below
+    size_t total = patches.size(), changed = 0;
+    for (const auto& chunk : changes)
+        for (const Change& change : chunk) {
+            total = total - 1 + change.parts.size();
+            ++changed;
+        }
+    if (changed == 0) return patches;
     std::vector<Patch> out;
-    size_t total = 0;
-    for (const auto& c : chunks) total += c.size();
     out.reserve(total);
-    for (const auto& c : chunks) out.insert(out.end(), c.begin(), c.end());
+    size_t next = 0;  // the first patch not yet in out
+    for (const auto& chunk : changes)
+        for (const Change& change : chunk) {
+            out.insert(out.end(), patches.begin() + std::ptrdiff_t(next), patches.begin() + std::ptrdiff_t(change.patch));
+            out.insert(out.end(), change.parts.begin(), change.parts.end());
+            next = change.patch + 1;
+        }
+    out.insert(out.end(), patches.begin() + std::ptrdiff_t(next), patches.end());
     return out;
 }
 

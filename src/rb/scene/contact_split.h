@@ -30,6 +30,6 @@ inline constexpr int kContactSplitDepth = 4;
 /// Returns the patches with every one that straddles a buried boundary cut
 /// along it, the parts in place of the patch, in order. Areas, materials,
 /// objects and shading normals (interpolated) are kept.
-std::vector<Patch> splitAtContacts(const std::vector<Patch>& patches, int maxDepth = kContactSplitDepth);
+std::vector<Patch> splitAtContacts(std::vector<Patch> patches, int maxDepth = kContactSplitDepth);
 
 }  // namespace rb

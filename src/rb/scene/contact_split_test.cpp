@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace rb {
@@ -99,6 +100,22 @@ TEST(ContactSplit, FloorIsCutAlongTheOutlineOfTheBoxOnIt) {
             EXPECT_EQ(p.ng.y, 1.0f);
         }
     }
+    // In order: each patch is either itself, bit for bit, or its parts, which
+    // follow one another where it was and add up to its area.
+    size_t j = 0, whole = 0;
+    for (const Patch& t : scene) {
+        ASSERT_LT(j, cut.size());
+        if (std::memcmp(&cut[j], &t, sizeof(Patch)) == 0) {
+            ++j;
+            ++whole;
+            continue;
+        }
+        double area = 0;
+        while (j < cut.size() && area < 0.9999 * double(t.area) && cut[j].object == t.object) area += double(cut[j++].area);
+        EXPECT_NEAR(area, double(t.area), 1e-4 * double(t.area));
+    }
+    EXPECT_EQ(j, cut.size());
+    EXPECT_GT(whole, scene.size() / 2);
 }
 
 TEST(ContactSplit, NothingIsCutWhereEveryPointSeesOut) {
