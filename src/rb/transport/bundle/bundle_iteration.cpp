@@ -85,7 +85,7 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
         m_finalGather = std::make_unique<FinalGather>(scene, m_geometry, m_direct.get());
         m_finalSum = ImageSum(pixels);
         // Sized here, so that a checkpoint's fields have their size to match.
-        m_indirect.resize(n, options.scheme == BundleOptions::Scheme::DStep ? options.walkLength : 1);
+        m_indirect.resize(m_geometry, options.scheme == BundleOptions::Scheme::DStep ? options.walkLength : 1);
     }
     if (options.gatherEvery < 0)
         throw ParameterError("gather-every", "must be >= 0, got " + std::to_string(options.gatherEvery));
@@ -276,7 +276,7 @@ void BundleIteration::loadState(StateReader& in) {
     in.state("gather-sum", m_gatherSum);
     in.values("indirect-average.front", m_indirect.front);
     const uint64_t backs = in.value<uint64_t>("indirect-average.backs");
-    if (backs > m_indirect.front.size()) in.fail("indirect-average.backs", "is more than the patches");
+    if (backs > m_geometry.size()) in.fail("indirect-average.backs", "is more than the patches");
     m_indirect.backPatch.resize(size_t(backs));
     m_indirect.back.resize(size_t(backs));
     in.values("indirect-average.back-patch", m_indirect.backPatch);

@@ -262,9 +262,10 @@ TEST(DirectLight, TheCornellBoxKeepsOneSlotAPatch) {
 
 // Issue 13's goal: 64 bytes of iteration state per patch with shadow rays,
 // glossy patches or not (L and I for ±d, and the one slot), 48 without; the
-// final gather's irradiance averages add 12 where it runs (Auto turns it on
-// for an image small against the map, as these 8² ones), 16 more per patch
-// whose back light has reached, and 20 per 64 patches for their index. The lamps of two
+// final gather's irradiance averages add 12 per diffuse patch where it runs
+// (Auto turns it on for an image small against the map, as these 8² ones),
+// 16 more per patch whose back light has reached, and 32 per 64 patches for
+// the indexes of both. The lamps of two
 // colours add the kept samples' emitter index (4 B) and the panel's second
 // sums (12 B per panel patch).
 TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
@@ -284,7 +285,14 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         for (int k = 0; k < 10; ++k) final.step(true);
         const std::vector<uint32_t>& backs = final.indirectAverage().backPatch;
         const size_t n = scene->patches().size(), words = (n + 63) / 64;
-        EXPECT_EQ(final.stateBytesPerPatch(), double(76 * n + 16 * backs.size() + 20 * words) / double(n)) << name;
+        size_t diffuse = 0;
+        for (const Patch& p : scene->patches()) diffuse += scene->materials()[p.material].bsdf->isDiffuse();
+        EXPECT_EQ(final.stateBytesPerPatch(),
+                  double(64 * n + 12 * diffuse + 16 * backs.size() + 32 * words) / double(n))
+            << name;
+        if (name == "cornell-glossy") {
+            EXPECT_LT(diffuse, n) << "the glossy blocks keep no front sums";
+        }
         // The backs are the light's top, lit by the ceiling, and the blocks'
         // insides, which take a trace of light (0.04% of the fronts', docs/performance.md).
         std::map<std::string, size_t> reached;

@@ -43,25 +43,30 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
                           bool twoWay, int walkLength) {
     const size_t n = geometry.size();
     const bool walks = walkLength > 1;
-    RB_CHECK(front.size() == n && (!walks || (walkFront.size() == n && walkBack.size() == n)));
+    RB_CHECK(m_patches == n && (!walks || (walkFront.size() == n && walkBack.size() == n)));
     std::atomic<bool> reached{false};
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         bool reachedHere = false;
-        for (size_t i = r.begin() * kPatchChunk, end = std::min(n, r.end() * kPatchChunk); i != end; ++i) {
-            if (!geometry.materials[geometry.material[i]].diffuse) continue;
-            const SidesIncoming s = sidesIncoming(geometry, incoming, d, twoWay, i);
-            if (walks) {
-                walkFront[i] += weight * s.toFront;
-                walkBack[i] += weight * s.toBack;
-                continue;
-            }
-            front[i] += weight * s.toFront;
-            if (const int64_t b = backIndex(uint32_t(i)); b >= 0) {
-                back[size_t(b)] += weight * s.toBack;
-            } else if (!s.toBack.isBlack()) {
-                m_newBacks[i / 64] |= uint64_t(1) << (i % 64);
-                reachedHere = true;
+        // Word by word: the glossy patches (most of the flake's) are skipped 64 at a time.
+        const size_t wordEnd = (std::min(n, r.end() * kPatchChunk) + 63) / 64;
+        for (size_t w = r.begin() * kPatchChunk / 64; w != wordEnd; ++w) {
+            size_t f = m_diffuse.before[w];  // the rank of the word's next diffuse patch
+            for (uint64_t bits = m_diffuse.words[w]; bits != 0; bits &= bits - 1, ++f) {
+                const size_t i = w * 64 + size_t(std::countr_zero(bits));
+                const SidesIncoming s = sidesIncoming(geometry, incoming, d, twoWay, i);
+                if (walks) {
+                    walkFront[i] += weight * s.toFront;
+                    walkBack[i] += weight * s.toBack;
+                    continue;
+                }
+                front[f] += weight * s.toFront;
+                if (const int64_t b = m_hasBack.rank(i); b >= 0) {
+                    back[size_t(b)] += weight * s.toBack;
+                } else if (!s.toBack.isBlack()) {
+                    m_newBacks[w] |= uint64_t(1) << (i % 64);
+                    reachedHere = true;
+                }
             }
         }
         if (reachedHere) reached.store(true, std::memory_order_relaxed);
@@ -76,9 +81,11 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
     if (++walkCount < walkLength) return;
     bool reachedInWalk = false;
     for (size_t i = 0; i < n; ++i) {
-        front[i] += walkFront[i];
+        const int64_t f = m_diffuse.rank(i);
+        if (f < 0) continue;  // add() left its walk's sums at 0
+        front[size_t(f)] += walkFront[i];
         walkFront[i] = Rgb();
-        if (const int64_t b = backIndex(uint32_t(i)); b >= 0) {
+        if (const int64_t b = m_hasBack.rank(i); b >= 0) {
             back[size_t(b)] += walkBack[i];
         } else if (!walkBack[i].isBlack()) {
             m_newBacks[i / 64] |= uint64_t(1) << (i % 64);
@@ -92,25 +99,42 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
     walkCount = 0;
 }
 
-void IndirectAverage::resize(size_t patches, int walkLength) {
-    front.assign(patches, Rgb());
+void IndirectAverage::PatchBits::clear(size_t patches) {
+    words.assign((patches + 63) / 64, 0);
+    before.assign(words.size(), 0);
+}
+
+void IndirectAverage::PatchBits::count() {
+    before.resize(words.size());
+    uint32_t run = 0;
+    for (size_t w = 0; w < words.size(); ++w) {
+        before[w] = run;
+        run += uint32_t(std::popcount(words[w]));
+    }
+}
+
+void IndirectAverage::resize(const PatchGeometry& geometry, int walkLength) {
+    const size_t patches = geometry.size();
+    m_patches = patches;
+    m_diffuse.clear(patches);
+    size_t diffuse = 0;
+    for (size_t i = 0; i < patches; ++i)
+        if (geometry.materials[geometry.material[i]].diffuse) {
+            m_diffuse.words[i / 64] |= uint64_t(1) << (i % 64);
+            ++diffuse;
+        }
+    m_diffuse.count();
+    front.assign(diffuse, Rgb());
     backPatch.clear();
     back.clear();
-    m_hasBack.assign((patches + 63) / 64, 0);
-    m_backsBefore.assign(m_hasBack.size(), 0);
-    m_newBacks.assign(m_hasBack.size(), 0);
+    m_hasBack.clear(patches);
+    m_newBacks.assign(m_hasBack.words.size(), 0);
     walkFront.assign(walkLength > 1 ? patches : 0, Rgb());
     walkBack.assign(walkLength > 1 ? patches : 0, Rgb());
 }
 
-int64_t IndirectAverage::backIndex(uint32_t patch) const {
-    const uint64_t word = m_hasBack[patch / 64], bit = uint64_t(1) << (patch % 64);
-    if (!(word & bit)) return -1;
-    return int64_t(m_backsBefore[patch / 64]) + std::popcount(word & (bit - 1));
-}
-
 const Rgb* IndirectAverage::backOf(uint32_t patch) const {
-    const int64_t b = backIndex(patch);
+    const int64_t b = m_hasBack.rank(patch);
     return b >= 0 ? &back[size_t(b)] : nullptr;
 }
 
@@ -139,43 +163,37 @@ void IndirectAverage::giveBacks(SumOf&& sumOf) {
             backPatch[out] = p;
             back[out] = sumOf(p);
         }
-        m_hasBack[w] |= m_newBacks[w];
+        m_hasBack.words[w] |= m_newBacks[w];
         m_newBacks[w] = 0;
     }
     RB_CHECK(out == i);
-    countBacks();
-}
-
-void IndirectAverage::countBacks() {
-    m_backsBefore.resize(m_hasBack.size());
-    uint32_t run = 0;
-    for (size_t w = 0; w < m_hasBack.size(); ++w) {
-        m_backsBefore[w] = run;
-        run += uint32_t(std::popcount(m_hasBack[w]));
-    }
+    m_hasBack.count();
 }
 
 bool IndirectAverage::indexBacks() {
     if (back.size() != backPatch.size()) return false;
-    m_hasBack.assign((front.size() + 63) / 64, 0);
+    m_hasBack.clear(m_patches);
     for (size_t k = 0; k < backPatch.size(); ++k) {
         const uint32_t p = backPatch[k];
-        if (p >= front.size() || (k > 0 && p <= backPatch[k - 1])) return false;
-        m_hasBack[p / 64] |= uint64_t(1) << (p % 64);
+        if (p >= m_patches || (k > 0 && p <= backPatch[k - 1])) return false;
+        m_hasBack.words[p / 64] |= uint64_t(1) << (p % 64);
     }
-    countBacks();
+    m_hasBack.count();
     return true;
 }
 
 size_t IndirectAverage::bytes() const {
     return (front.capacity() + back.capacity() + walkFront.capacity() + walkBack.capacity()) * sizeof(Rgb) +
-           backPatch.capacity() * sizeof(uint32_t) + m_hasBack.capacity() * sizeof(uint64_t) +
-           m_backsBefore.capacity() * sizeof(uint32_t) + m_newBacks.capacity() * sizeof(uint64_t);
+           backPatch.capacity() * sizeof(uint32_t) + m_diffuse.bytes() + m_hasBack.bytes() +
+           m_newBacks.capacity() * sizeof(uint64_t);
 }
 
 Rgb IndirectAverage::mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const {
     if (count == 0) return {};
-    if (dot(toward, geometry.normals[patch]) > 0) return front[patch] / float(count);
+    if (dot(toward, geometry.normals[patch]) > 0) {
+        const int64_t f = m_diffuse.rank(patch);
+        return f >= 0 ? front[size_t(f)] / float(count) : Rgb();
+    }
     const Rgb* sum = backOf(patch);
     return sum ? *sum / float(count) : Rgb();
 }

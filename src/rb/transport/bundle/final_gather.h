@@ -31,6 +31,7 @@
 #include "rb/transport/bundle/item_buffer.h"
 #include "rb/transport/bundle/patch_state.h"
 
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -43,14 +44,15 @@ namespace rb {
 /// on that side.
 ///
 /// Most patches take light on their front alone (a closed solid's faces, a
-/// room's walls), so the front's sums are per patch (12 B) and a back's sum
-/// is given only where light first arrives behind a patch (a thin panel lit
-/// from both sides). The backs are kept in patch order, found through a bit
-/// per patch and a count of the backs before each 64 patches: the layout
-/// depends on the light alone, not on the threads, and a mean reads the
-/// same bits as from a sum per side and patch.
+/// room's walls), so the front's sums are per diffuse patch (12 B; the
+/// sphere-flake's glossy spheres keep none) and a back's sum is given only
+/// where light first arrives behind a patch (a thin panel lit from both
+/// sides). Both lists are in patch order and found through a bit per patch
+/// and a count of the set bits before each 64 patches (PatchBits): the
+/// layout depends on the materials and the light alone, not on the threads,
+/// and a mean reads the same bits as from a sum per side and patch.
 struct IndirectAverage {
-    std::vector<Rgb> front;          ///< per patch
+    std::vector<Rgb> front;          ///< per diffuse patch, in patch order
     std::vector<uint32_t> backPatch; ///< increasing: the patches with a back sum
     std::vector<Rgb> back;           ///< their sums, in the same order
     int64_t count = 0;
@@ -59,9 +61,9 @@ struct IndirectAverage {
     /// holds only bounce k + 1, so a mean read in the middle of a walk would
     /// over-weigh the first bounces: the walk's iterations are held apart and
     /// enter the mean together when it is complete.
-    /// Zero sums for `patches` patches (and the walk's, with walks of D > 1);
-    /// add() expects them sized.
-    void resize(size_t patches, int walkLength);
+    /// Zero sums for the diffuse patches of `geometry` (and the walk's, per
+    /// patch, with walks of D > 1); add() expects them sized.
+    void resize(const PatchGeometry& geometry, int walkLength);
     void add(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 d, float weight, bool twoWay,
              int walkLength = 1);
     /// Ē on the side of patch i that `toward` points out of (black before the first add).
@@ -69,7 +71,7 @@ struct IndirectAverage {
     /// Patch i's back sum, or nullptr where it has none.
     const Rgb* backOf(uint32_t patch) const;
     /// Rebuilds the index of backPatch (after a checkpoint set it); false
-    /// where its ids are not increasing ids of front's patches.
+    /// where its ids are not increasing ids of the patches.
     bool indexBacks();
     size_t bytes() const;
 
@@ -77,17 +79,30 @@ struct IndirectAverage {
     int64_t walkCount = 0;
 
 private:
-    /// Where patch i's back sum is in `back`, or -1.
-    int64_t backIndex(uint32_t patch) const;
+    /// A set of patches, bit i % 64 of word i / 64 for patch i, with the
+    /// rank of each member: its place among the members in patch order.
+    struct PatchBits {
+        std::vector<uint64_t> words;
+        std::vector<uint32_t> before;  ///< per word: the members before it
+        /// Empty for `patches` patches.
+        void clear(size_t patches);
+        void count();  ///< `before` from `words`
+        /// Patch i's rank, or -1 where it is not a member.
+        int64_t rank(size_t patch) const {
+            const uint64_t word = words[patch / 64], bit = uint64_t(1) << (patch % 64);
+            if (!(word & bit)) return -1;
+            return int64_t(before[patch / 64]) + std::popcount(word & (bit - 1));
+        }
+        size_t bytes() const { return words.capacity() * sizeof(uint64_t) + before.capacity() * sizeof(uint32_t); }
+    };
     /// Gives a back to each patch marked in m_newBacks, with the sum
     /// sumOf(patch), keeping backPatch in order; clears the marks.
     template <class SumOf>
     void giveBacks(SumOf&& sumOf);
-    /// m_backsBefore from m_hasBack.
-    void countBacks();
-    std::vector<uint64_t> m_hasBack;     ///< bit i % 64 of word i / 64: patch i has a back sum
-    std::vector<uint32_t> m_backsBefore; ///< per word: the backs of the patches before it
-    std::vector<uint64_t> m_newBacks;    ///< as m_hasBack: light reached the back this time (add())
+    size_t m_patches = 0;
+    PatchBits m_diffuse;               ///< the patches with a front sum
+    PatchBits m_hasBack;               ///< the patches with a back sum
+    std::vector<uint64_t> m_newBacks;  ///< as m_hasBack.words: light reached the back this time (add())
 };
 
 class FinalGather {

@@ -64,11 +64,12 @@ TEST(IndirectAverage, ReadsTheSumsOfEverySideBitForBit) {
     const size_t n = g.size();
     size_t diffuse = 0;
     for (size_t i = 0; i < n; ++i) diffuse += g.materials[g.material[i]].diffuse;
-    ASSERT_LT(diffuse, n);  // the gold plate keeps no sums
+    ASSERT_LT(diffuse, n);
     for (const bool twoWay : {false, true})
         for (const int walk : {1, 3}) {
             IndirectAverage average;
-            average.resize(n, walk);
+            average.resize(g, walk);
+            ASSERT_EQ(average.front.size(), diffuse);  // the gold plate keeps no sums
             SumsPerSide reference;
             reference.front.assign(n, Rgb());
             reference.back.assign(n, Rgb());
@@ -108,14 +109,19 @@ TEST(IndirectAverage, ReadsTheSumsOfEverySideBitForBit) {
 
 // A checkpoint's backs are taken only as increasing numbers of the scene's patches.
 TEST(IndirectAverage, IndexesOnlyIncreasingPatchNumbers) {
+    const auto scene = test::litOnBothSides(100);
+    PatchGeometry g = PatchGeometry::build(scene->patches());
+    g.materials = bundleMaterials(*scene, std::vector<uint8_t>(scene->materials().size(), 0));
+    const uint32_t n = uint32_t(g.size());
+    ASSERT_GT(n, 65u);
     IndirectAverage average;
-    average.resize(100, 1);
-    average.backPatch = {3, 64, 99};
+    average.resize(g, 1);
+    average.backPatch = {3, 64, n - 1};
     average.back.assign(3, Rgb(1.0f));
     ASSERT_TRUE(average.indexBacks());
     EXPECT_EQ(average.backOf(64), &average.back[1]);
     EXPECT_EQ(average.backOf(63), nullptr);
-    for (const std::vector<uint32_t>& bad : {std::vector<uint32_t>{3, 3, 99}, {64, 3, 99}, {3, 64, 100}}) {
+    for (const std::vector<uint32_t>& bad : {std::vector<uint32_t>{3, 3, n - 1}, {64, 3, n - 1}, {3, 64, n}}) {
         average.backPatch = bad;
         EXPECT_FALSE(average.indexBacks()) << bad[0] << " " << bad[1] << " " << bad[2];
     }
