@@ -378,17 +378,20 @@ TEST(DirectLight, KeptSamplesRememberTheirEmitter) {
 
 // BundleIteration computes the patches' D into L itself and the reflection
 // adds to it (reflect's `direct` may be &radiance). That must give the bits
-// of a D kept apart, for the glossy patches' deferred batch as well; a
-// reflection that cleared or wrote L before reading D would lose the light.
+// of a D kept apart, for the glossy patches' deferred batch and for the
+// patches that no light reaches along ±d (noLight) as well; a reflection that
+// cleared or wrote L before reading D would lose the light.
 TEST(DirectLight, ReflectionAddsDComputedIntoTheRadianceItself) {
     GlossyBox box(8, 11);
     const size_t n = box.geometry.size();
     Rng rng(5);
     PatchIncoming incoming;
     incoming.resize(n);
+    std::vector<uint8_t> dark(n);
     for (size_t i = 0; i < n; ++i) {
-        incoming.plus[i] = Rgb(rng.next1D(), rng.next1D(), rng.next1D());
-        incoming.minus[i] = Rgb(rng.next1D(), rng.next1D(), rng.next1D());
+        dark[i] = rng.next1D() < 0.4f;
+        incoming.plus[i] = dark[i] ? Rgb() : Rgb(rng.next1D(), rng.next1D(), rng.next1D());
+        incoming.minus[i] = dark[i] ? Rgb() : Rgb(rng.next1D(), rng.next1D(), rng.next1D());
     }
     const Vec3 d = uniformSphere(rng.next2D()), dNext = uniformSphere(rng.next2D());
     for (bool twoWay : {true, false}) {
@@ -398,13 +401,19 @@ TEST(DirectLight, ReflectionAddsDComputedIntoTheRadianceItself) {
         box.direct.patchDirect(dNext, 1, inPlace, &inPlaceAverage);
         reflect(box.geometry, incoming, d, dNext, transferWeight(twoWay), twoWay, apart, &D);
         reflect(box.geometry, incoming, d, dNext, transferWeight(twoWay), twoWay, inPlace, &inPlace);
-        size_t lit = 0, differ = 0;
+        size_t lit = 0, differ = 0, litDark = 0;
         for (size_t i = 0; i < n; ++i) {
             lit += !D.plus[i].isBlack();
             differ += std::memcmp(&apart.plus[i], &inPlace.plus[i], sizeof(Rgb)) != 0 ||
                       std::memcmp(&apart.minus[i], &inPlace.minus[i], sizeof(Rgb)) != 0;
+            if (!dark[i] || box.scene->materials()[box.scene->patch(i).material].isEmitter()) continue;
+            // Nothing to reflect: L is D alone (two-way; one-way, L(-d') is 0).
+            litDark += !D.plus[i].isBlack();
+            EXPECT_EQ(apart.plus[i], D.plus[i]) << i;
+            EXPECT_EQ(apart.minus[i], twoWay ? D.minus[i] : Rgb()) << i;
         }
         EXPECT_GT(lit, n / 4) << "twoWay " << twoWay;
+        EXPECT_GT(litDark, n / 10) << "twoWay " << twoWay;
         EXPECT_EQ(differ, 0u) << "twoWay " << twoWay;
     }
 }

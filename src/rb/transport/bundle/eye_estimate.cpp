@@ -222,6 +222,7 @@ Rgb EyeEstimator::phong(const ItemSample& s, Rgb Iminus, Rgb Iplus, Vec3 d, floa
     Rgb P = emittedAt(s, m);
     // Lambert: one dot product instead of a frame.
     if (m.diffuse) return P + lambertReflected(m, dot(s.normal, d) * s.cosEye(), Iminus, Iplus, weight, twoWay);
+    if (noLight(Iminus, Iplus, twoWay)) return P;
     // BSDF in the shading frame at the exact point (Phong interpolation).
     const LocalPair w = localPair(s, d);
     return glossyReflected(P, evalBsdf(m, -w.in, w.wo), twoWay ? evalBsdf(m, w.in, w.wo) : Rgb(), Iminus, Iplus,
@@ -242,12 +243,23 @@ void EyeEstimator::phongMany(std::span<const ItemSample* const> samples, const P
         for (size_t i = first; i < first + n; ++i) {
             const ItemSample& s = *samples[i];
             const BundleMaterial& m = m_geometry.materials[m_geometry.material[s.patch]];
+            const Rgb& Iminus = incoming.minus[s.patch];
+            const Rgb& Iplus = incoming.plus[s.patch];
             if (m.diffuse || !m.pointSymmetric) {
-                out[i] = phong(s, incoming.minus[s.patch], incoming.plus[s.patch], d, weight, twoWay);
+                out[i] = phong(s, Iminus, Iplus, d, weight, twoWay);
+                continue;
+            }
+            // No light that f would weigh: glossyReflected() would add +0 (noLight).
+            if (noLight(Iminus, Iplus, twoWay)) {
+                out[i] = emittedAt(s, m);
                 continue;
             }
             const LocalPair w = localPair(s, d);
             side[count] = oneSided(w.in, w.wo);
+            if (side[count].dark(Iminus, Iplus, twoWay)) {
+                out[i] = emittedAt(s, m);
+                continue;
+            }
             wi[count] = side[count].wi;
             wo[count] = w.wo;
             batched[count++] = i;

@@ -42,7 +42,15 @@ struct OneSided {
     /// f(-in, wo) and f(in, wo) from f = f(wi, wo), the other one 0 as eval() gives it.
     Rgb minusIn(Rgb f) const { return plus ? Rgb(0.0f) : f; }
     Rgb plusIn(Rgb f) const { return plus ? f : Rgb(0.0f); }
+    /// Whether the light f would weigh, I(wi) (I(+d) only two-way), is black.
+    bool dark(Rgb Iminus, Rgb Iplus, bool twoWay) const { return plus ? !twoWay || Iplus.isBlack() : Iminus.isBlack(); }
 };
+/// Whether no light arrives along ±d (I(-d), and I(+d) two-way, black). Then
+/// a reflection adds w f I = +0 whatever f is, so f need not be evaluated:
+/// the sum keeps its bits without the term (radiance is never -0). Behind
+/// the sphere-flake's spheres lies the black environment: 45% of its glossy
+/// pixels see none of the light along ±d.
+inline bool noLight(Rgb Iminus, Rgb Iplus, bool twoWay) { return Iminus.isBlack() && (!twoWay || Iplus.isBlack()); }
 inline OneSided oneSided(Vec3 in, Vec3 wo) {
     const bool plus = in.z * wo.z > 0;
     return {plus ? in : -in, plus};

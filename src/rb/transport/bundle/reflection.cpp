@@ -54,32 +54,47 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
         std::vector<Pair> pairs;
         std::vector<Vec3> wi, wo;
         std::vector<Rgb> f;
+        // Le on the front (geometric normal, local +z) side only, and D:
+        // L(±d') before the reflection; outZ is ωo = +d' in the local frame.
+        const auto source = [&](size_t i, float outZ, Rgb& Lp, Rgb& Lm) {
+            const BundleMaterial& m = geometry.materials[geometry.material[i]];
+            Lp = withSource && outZ > 0 ? m.transported : Rgb();
+            if (direct) Lp += direct->plus[i];
+            Lm = Rgb();
+            if (!twoWay) return;
+            Lm = withSource && outZ < 0 ? m.transported : Rgb();
+            if (direct) Lm += direct->minus[i];
+        };
         // L(±d') from f(-in, out) and f(in, out) (and for a BSDF that is not
         // point-symmetric, its values for -out).
         const auto finish = [&](size_t i, Vec3 in, Vec3 out, Rgb fMinusIn, Rgb fPlusIn) {
             const BundleMaterial& m = geometry.materials[geometry.material[i]];
             const Rgb& Ip = incoming.plus[i];
             const Rgb& Im = incoming.minus[i];
-            // Le on the front (geometric normal, local +z) side only.
-            Rgb Lp = withSource && out.z > 0 ? m.transported : Rgb();
-            if (direct) Lp += direct->plus[i];
+            Rgb Lp, Lm;
+            source(i, out.z, Lp, Lm);
             Lp += weight * (fMinusIn * Im);
             if (twoWay) Lp += weight * (fPlusIn * Ip);
             radiance.plus[i] = Lp;
             if (twoWay) {
-                Rgb Lm = withSource && out.z < 0 ? m.transported : Rgb();
-                if (direct) Lm += direct->minus[i];
                 if (m.pointSymmetric)
                     Lm += weight * (fPlusIn * Im + fMinusIn * Ip);  // f(-in, -out) = f(in, out)
                 else
                     Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
-                radiance.minus[i] = Lm;
-            } else {
-                radiance.minus[i] = Rgb();
             }
+            radiance.minus[i] = Lm;
         };
         pairs.clear();
         for (size_t i = r.begin(); i != r.end(); ++i) {
+            if (noLight(incoming.minus[i], incoming.plus[i], twoWay)) {
+                // The reflection would add +0: the source alone, without a
+                // frame or f. Frame(n).toLocal(d').z is dot(d', n) to the bit.
+                Rgb Lp, Lm;  // not radiance's own: direct may be radiance (D computed into L)
+                source(i, dot(dNext, geometry.normals[i]), Lp, Lm);
+                radiance.plus[i] = Lp;
+                radiance.minus[i] = Lm;
+                continue;
+            }
             const Frame fr = geometry.frame(i);
             const BundleMaterial& m = geometry.materials[geometry.material[i]];
             const Vec3 in = fr.toLocal(d);        // ωi = +d; ωi = -d is -in
