@@ -32,14 +32,15 @@ struct MapFrame {
     double radius = 1;  ///< the raster covers [-radius, radius]² around center
     int n = 1;        ///< N: the raster has N×N pixels
     double delta = 1;   ///< pixel edge δ; a pixel's area is δ²
+    double invDelta = 1;  ///< 1/δ
     double jitterX = 0, jitterY = 0;  ///< sub-pixel shift of the lattice, in [0,1)
 
     /// Raster coordinates (lattice point (x, y) sits at integer x, y) and depth along d.
     void toMap(Vec3 p, double& x, double& y, double& depth) const {
         double qx = double(p.x) - double(center.x), qy = double(p.y) - double(center.y),
                qz = double(p.z) - double(center.z);
-        x = (qx * double(u.x) + qy * double(u.y) + qz * double(u.z) + radius) / delta - jitterX;
-        y = (qx * double(v.x) + qy * double(v.y) + qz * double(v.z) + radius) / delta - jitterY;
+        x = (qx * double(u.x) + qy * double(u.y) + qz * double(u.z) + radius) * invDelta - jitterX;
+        y = (qx * double(v.x) + qy * double(v.y) + qz * double(v.z) + radius) * invDelta - jitterY;
         depth = qx * double(d.x) + qy * double(d.y) + qz * double(d.z);
     }
     double pixelArea() const { return delta * delta; }
