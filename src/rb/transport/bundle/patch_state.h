@@ -47,9 +47,10 @@ struct OneSided {
 };
 /// Whether no light arrives along ±d (I(-d), and I(+d) two-way, black). Then
 /// a reflection adds w f I = +0 whatever f is, so f need not be evaluated:
-/// the sum keeps its bits without the term (radiance is never -0). Behind
-/// the sphere-flake's spheres lies the black environment: 45% of its glossy
-/// pixels see none of the light along ±d.
+/// the sum keeps its bits without the term (radiance is never -0). Most small
+/// patches are crossed by no line of an iteration's map: on the sphere-flake
+/// (57,668 patches, 256² transfer map) 96% of the patches and 45% of the
+/// glossy pixels' samples take no light along ±d.
 inline bool noLight(Rgb Iminus, Rgb Iplus, bool twoWay) { return Iminus.isBlack() && (!twoWay || Iplus.isBlack()); }
 inline OneSided oneSided(Vec3 in, Vec3 wo) {
     const bool plus = in.z * wo.z > 0;
