@@ -20,8 +20,7 @@ MapFrame makeMapFrame(Vec3 d, Vec3 center, float radius, int n, float angle, Vec
     // vertex outside the covered square.
     m.radius = radius > 0 ? double(radius) * 1.0001 + 1e-6 : 1.0;
     m.n = n;
-    m.delta = 2.0 * m.radius / double(n);
-    m.invDelta = 1.0 / m.delta;
+    m.setDelta(2.0 * m.radius / double(n));
     m.jitterX = double(jitter.x);
     m.jitterY = double(jitter.y);
     return m;

@@ -31,8 +31,8 @@ struct MapFrame {
     Vec3 center;      ///< centre of the scene's bounding sphere
     double radius = 1;  ///< the raster covers [-radius, radius]² around center
     int n = 1;        ///< N: the raster has N×N pixels
-    double delta = 1;   ///< pixel edge δ; a pixel's area is δ²
-    double invDelta = 1;  ///< 1/δ
+    double delta = 1;     ///< pixel edge δ; a pixel's area is δ² (set with setDelta)
+    double invDelta = 1;  ///< 1/δ, which toMap multiplies by (set with setDelta)
     double jitterX = 0, jitterY = 0;  ///< sub-pixel shift of the lattice, in [0,1)
 
     /// Raster coordinates (lattice point (x, y) sits at integer x, y) and depth along d.
@@ -44,6 +44,11 @@ struct MapFrame {
         depth = qx * double(d.x) + qy * double(d.y) + qz * double(d.z);
     }
     double pixelArea() const { return delta * delta; }
+    /// δ and the 1/δ that toMap uses, which must not disagree.
+    void setDelta(double pixel) {
+        delta = pixel;
+        invDelta = 1.0 / pixel;
+    }
 };
 
 /// Raster of N×N covering the bounding sphere (center, radius) for direction d,

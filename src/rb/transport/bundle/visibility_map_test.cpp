@@ -52,7 +52,7 @@ TEST(VisibilityMap, SharedEdgesAndVerticesAreCountedOnce) {
     // number of pixels by using the frame's own δ below.
     MapFrame map = makeMapFrame({0, 0, 1}, {0, 0, 0}, 2.0f, 64, 0.0f, {0, 0});
     // Re-derive a δ such that the grid lines (multiples of 0.25) fall on lattice points.
-    map.delta = 0.25 / 4.0;  // 4 pixels per cell
+    map.setDelta(0.25 / 4.0);  // 4 pixels per cell
     map.radius = 2.0;        // lattice x at -2 + xδ: grid line -1 + 0.25 i ↔ x = 16 + 4 i
     std::vector<int> count = coverage(tris, map);
     int inside = 0;
