@@ -48,27 +48,23 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
     const size_t chunks = (n + kPatchChunk - 1) / kPatchChunk;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         bool reachedHere = false;
-        // Word by word: the glossy patches (most of the flake's) are skipped 64 at a time.
+        // The diffuse patches alone: the glossy ones (most of the flake's) are skipped 64 at a time.
         const size_t wordEnd = (std::min(n, r.end() * kPatchChunk) + 63) / 64;
-        for (size_t w = r.begin() * kPatchChunk / 64; w != wordEnd; ++w) {
-            size_t f = m_diffuse.before[w];  // the rank of the word's next diffuse patch
-            for (uint64_t bits = m_diffuse.words[w]; bits != 0; bits &= bits - 1, ++f) {
-                const size_t i = w * 64 + size_t(std::countr_zero(bits));
-                const SidesIncoming s = sidesIncoming(geometry, incoming, d, twoWay, i);
-                if (walks) {
-                    walkFront[i] += weight * s.toFront;
-                    walkBack[i] += weight * s.toBack;
-                    continue;
-                }
-                front[f] += weight * s.toFront;
-                if (const int64_t b = m_hasBack.rank(i); b >= 0) {
-                    back[size_t(b)] += weight * s.toBack;
-                } else if (!s.toBack.isBlack()) {
-                    m_newBacks[w] |= uint64_t(1) << (i % 64);
-                    reachedHere = true;
-                }
+        m_diffuse.each(r.begin() * kPatchChunk / 64, wordEnd, [&](size_t i, size_t f) {
+            const SidesIncoming s = sidesIncoming(geometry, incoming, d, twoWay, i);
+            if (walks) {
+                walkFront[i] += weight * s.toFront;
+                walkBack[i] += weight * s.toBack;
+                return;
             }
-        }
+            front[f] += weight * s.toFront;
+            if (const int64_t b = m_hasBack.rank(i); b >= 0) {
+                back[size_t(b)] += weight * s.toBack;
+            } else if (!s.toBack.isBlack()) {
+                m_newBacks[i / 64] |= uint64_t(1) << (i % 64);
+                reachedHere = true;
+            }
+        });
         if (reachedHere) reached.store(true, std::memory_order_relaxed);
     }, tbb::simple_partitioner());
     // A new back's sum starts from 0, as the others did.
@@ -80,20 +76,19 @@ void IndirectAverage::add(const PatchGeometry& geometry, const PatchIncoming& in
     }
     if (++walkCount < walkLength) return;
     bool reachedInWalk = false;
-    for (size_t i = 0; i < n; ++i) {
-        const int64_t f = m_diffuse.rank(i);
-        if (f < 0) continue;  // add() left its walk's sums at 0
-        front[size_t(f)] += walkFront[i];
+    // The diffuse patches alone: add() left the others' walk sums at 0.
+    m_diffuse.each(0, m_diffuse.words.size(), [&](size_t i, size_t f) {
+        front[f] += walkFront[i];
         walkFront[i] = Rgb();
         if (const int64_t b = m_hasBack.rank(i); b >= 0) {
             back[size_t(b)] += walkBack[i];
         } else if (!walkBack[i].isBlack()) {
             m_newBacks[i / 64] |= uint64_t(1) << (i % 64);
             reachedInWalk = true;
-            continue;  // giveBacks takes it
+            return;  // giveBacks takes it
         }
         walkBack[i] = Rgb();
-    }
+    });
     if (reachedInWalk) giveBacks([&](uint32_t i) { return Rgb() + std::exchange(walkBack[i], Rgb()); });
     count += walkCount;
     walkCount = 0;

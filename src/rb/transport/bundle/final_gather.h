@@ -94,6 +94,16 @@ private:
             return int64_t(before[patch / 64]) + std::popcount(word & (bit - 1));
         }
         size_t bytes() const { return words.capacity() * sizeof(uint64_t) + before.capacity() * sizeof(uint32_t); }
+        /// f(patch, rank) for the members in words [word0, word1), in
+        /// patch order: 64 non-members are skipped at a time.
+        template <class F>
+        void each(size_t word0, size_t word1, F&& f) const {
+            for (size_t w = word0; w != word1; ++w) {
+                size_t r = before[w];
+                for (uint64_t bits = words[w]; bits != 0; bits &= bits - 1, ++r)
+                    f(w * 64 + size_t(std::countr_zero(bits)), r);
+            }
+        }
     };
     /// Gives a back to each patch marked in m_newBacks, with the sum
     /// sumOf(patch), keeping backPatch in order; clears the marks.
