@@ -56,12 +56,11 @@ public:
         });
     }
 
-    Rgb eval(Vec3 wi, Vec3 wo, TransportMode) const override {
-        if (wi.z * wo.z <= 0) return Rgb(0.0f);
-        // cos α = wi · mirror(wo), mirror(wo) = (-wo.x, -wo.y, wo.z); symmetric.
-        float cosA = wi.z * wo.z - wi.x * wo.x - wi.y * wo.y;
-        float lobe = cosA > 0 ? m_fsNorm * std::pow(cosA, m_n) : 0.0f;
-        return m_fd + m_ks * lobe;
+    Rgb eval(Vec3 wi, Vec3 wo, TransportMode) const override { return f(wi, wo); }
+
+    // One virtual call for the batch (the bundle method's glossy floor).
+    void evalMany(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<Rgb> out) const override {
+        for (size_t k = 0; k < out.size(); ++k) out[k] = f(wi[k], wo[k]);
     }
 
     float pdfW(Vec3 wi, Vec3 wo) const override {
@@ -106,6 +105,14 @@ public:
     }
 
 private:
+    Rgb f(Vec3 wi, Vec3 wo) const {
+        if (wi.z * wo.z <= 0) return Rgb(0.0f);
+        // cos α = wi · mirror(wo), mirror(wo) = (-wo.x, -wo.y, wo.z); symmetric.
+        float cosA = wi.z * wo.z - wi.x * wo.x - wi.y * wo.y;
+        float lobe = cosA > 0 ? m_fsNorm * std::pow(cosA, m_n) : 0.0f;
+        return m_fd + m_ks * lobe;
+    }
+
     Rgb m_kd, m_ks;
     float m_n;
     Rgb m_fd;

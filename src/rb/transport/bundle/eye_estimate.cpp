@@ -159,16 +159,23 @@ void EyeEstimator::addPending(std::vector<double>& sums) const {
     const size_t pixels = m_items.pixels(), S = size_t(m_items.samplesPerPixel);
     RB_CHECK(sums.size() == 3 * pixels);
     const double invS = 1.0 / double(S);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t p = r.begin(); p != r.end(); ++p) {
-            double acc[3] = {0, 0, 0};
-            for (size_t layer = 0; layer < S; ++layer) {
-                const uint32_t slot = m_slot[layer * pixels + p];
+    // Layer by layer over a block of pixels, one stream of slots at a time
+    // (not S at once); each pixel still adds its layers in order: the same bits.
+    constexpr size_t kBlock = 4096;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, kBlock), [&](const tbb::blocked_range<size_t>& r) {
+        RB_CHECK(r.size() <= kBlock);  // simple_partitioner: no range above the grain
+        double acc[3 * kBlock] = {};
+        for (size_t layer = 0; layer < S; ++layer) {
+            const uint32_t* slots = &m_slot[layer * pixels];
+            for (size_t p = r.begin(); p != r.end(); ++p) {
+                const uint32_t slot = slots[p];
                 if (slot == kNotDeferred) continue;
-                for (int c = 0; c < 3; ++c) acc[c] += m_pending[3 * size_t(slot) + size_t(c)];
+                double* a = &acc[3 * (p - r.begin())];
+                for (int c = 0; c < 3; ++c) a[c] += m_pending[3 * size_t(slot) + size_t(c)];
             }
-            for (int c = 0; c < 3; ++c) sums[3 * p + size_t(c)] += acc[c] * invS;
         }
+        for (size_t p = r.begin(); p != r.end(); ++p)
+            for (int c = 0; c < 3; ++c) sums[3 * p + size_t(c)] += acc[3 * (p - r.begin()) + size_t(c)] * invS;
     }, tbb::simple_partitioner());
 }
 
@@ -403,6 +410,7 @@ void EyeEstimator::accumulate(const PatchIncoming& incoming, Vec3 d, float weigh
             tbb::parallel_for(tbb::blocked_range<size_t>(0, perPixel.size(), 1024),
                               [&](const tbb::blocked_range<size_t>& r) {
                 std::vector<const ItemSample*> samples;
+                samples.reserve(r.size());
                 for (size_t q = r.begin(); q != r.end(); ++q) samples.push_back(&m_items.at(layer, perPixel[q]));
                 std::vector<Rgb> P(samples.size());
                 phongMany(samples, incoming, d, weight, twoWay, P);
