@@ -208,6 +208,7 @@ private:
         std::atomic<bool> over{false};
         tbb::parallel_for(tbb::blocked_range<size_t>(0, m_chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
             MapTriangle tris[kPatchChunk];
+            bool inBox[kPatchChunk];  // whether its box holds a lattice point (most do not, on a fine mesh)
             for (size_t c = r.begin(); c != r.end(); ++c) {
                 // Room for the chunk's bounding boxes first, so that the lists
                 // never pass the budget; then what they took.
@@ -215,7 +216,9 @@ private:
                 size_t bound = 0;
                 for (size_t k = 0; k < count; ++k) {
                     tris[k] = projectTriangle(job.map, job.geometry.patches[first + k].p);
-                    bound += size_t(latticeBox(tris[k], m_n).count());
+                    const size_t points = size_t(latticeBox(tris[k], m_n).count());
+                    inBox[k] = points > 0;
+                    bound += points;
                 }
                 if (over.load(std::memory_order_relaxed) ||
                     total.fetch_add(bound, std::memory_order_relaxed) + bound > m_budgetAtOnce) {
@@ -226,6 +229,7 @@ private:
                 raw.clear();
                 uint32_t* band = m_rowCount.data() + c * bands;
                 for (size_t k = 0; k < count; ++k) {
+                    if (!inBox[k]) continue;
                     const uint32_t id = uint32_t(first + k);
                     rasterizeTriangle(tris[k], m_n, 0, m_n, [&](int x, int y, float depth) {
                         raw.push_back({uint32_t(y) * uint32_t(n) + uint32_t(x), depth, id});

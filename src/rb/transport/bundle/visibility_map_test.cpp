@@ -80,6 +80,36 @@ TEST(VisibilityMap, SharedEdgesAndVerticesAreCountedOnce) {
     }
 }
 
+// Cells of half a pixel: every triangle's box holds one lattice point at most,
+// a vertex shared by up to eight triangles, which rasterizeTriangle's one-point
+// path must count once, as its loop does.
+TEST(VisibilityMap, OnePointBoxesKeepTheFillRule) {
+    auto tris = squareMesh(8);
+    MapFrame map = makeMapFrame({0, 0, 1}, {0, 0, 0}, 2.0f, 16, 0.0f, {0, 0});
+    map.setDelta(0.5);  // grid line -1 + 0.25 i at x = 2 + i/2: a lattice point every other line
+    map.radius = 2.0;
+    int onePoint = 0;
+    for (const auto& t : tris) {
+        Vec3 p[3] = {t[0], t[1], t[2]};
+        const int64_t points = latticeBox(projectTriangle(map, p), map.n).count();
+        ASSERT_LE(points, 1);
+        onePoint += points == 1;
+    }
+    EXPECT_EQ(onePoint, 2 * 8 * 8) << "each cell has one corner on the lattice, and two triangles";
+    std::vector<int> count = coverage(tris, map);
+    int inside = 0;
+    for (int y = 0; y < map.n; ++y)
+        for (int x = 0; x < map.n; ++x) {
+            const int c = count[size_t(y) * size_t(map.n) + size_t(x)];
+            EXPECT_LE(c, 1) << "pixel " << x << "," << y << " counted twice";
+            if (x > 2 && x < 6 && y > 2 && y < 6) {
+                EXPECT_EQ(c, 1) << "pixel " << x << "," << y << " missed";
+            }
+            inside += c;
+        }
+    EXPECT_EQ(inside, 4 * 4);  // of the 5×5 closed lattice, one of each pair of opposite sides
+}
+
 /// Mean and standard error of the pixel-count area estimate count·δ² of one
 /// triangle over many independently placed rasters.
 struct AreaEstimate {
