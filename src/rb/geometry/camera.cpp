@@ -19,13 +19,6 @@ Camera::Camera(const CameraDesc& desc) : m_desc(desc) {
     m_pixelArea = (2 * m_tanHalfH / float(desc.width)) * (2 * m_tanHalfV / float(desc.height));
 }
 
-Ray Camera::generateRay(Vec2 raster) const {
-    float sx = (2.0f * raster.x / float(m_desc.width) - 1.0f) * m_tanHalfH;
-    float sy = (1.0f - 2.0f * raster.y / float(m_desc.height)) * m_tanHalfV;
-    Vec3 d = normalize(m_forward + m_right * sx + m_upv * sy);
-    return Ray{m_desc.position, d};
-}
-
 std::optional<Vec2> Camera::project(Vec3 p) const {
     Vec3 v = p - m_desc.position;
     float z = dot(v, m_forward);

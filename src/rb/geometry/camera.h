@@ -33,8 +33,13 @@ public:
     Vec3 position() const { return m_desc.position; }
     Vec3 forward() const { return m_forward; }
 
-    /// Primary ray through raster point `raster`.
-    Ray generateRay(Vec2 raster) const;
+    /// Primary ray through raster point `raster`. Inline: called, it returned
+    /// the ray through memory that the item buffer's copy then waited on.
+    Ray generateRay(Vec2 raster) const {
+        const float sx = (2.0f * raster.x / float(m_desc.width) - 1.0f) * m_tanHalfH;
+        const float sy = (1.0f - 2.0f * raster.y / float(m_desc.height)) * m_tanHalfV;
+        return Ray{m_desc.position, normalize(m_forward + m_right * sx + m_upv * sy)};
+    }
     /// Raster point that world point p projects to, if it lies in front of the
     /// camera and inside the film.
     std::optional<Vec2> project(Vec3 p) const;

@@ -24,14 +24,20 @@ Ray cameraRay(const Scene& scene, int x, int y, int k, int c, Vec2 u) {
     return scene.camera().generateRay({float(x) + u.x, float(y) + u.y});
 }
 
-ItemSample toSample(const Scene& scene, const Ray& ray, const std::optional<Hit>& hit) {
-    ItemSample out = {kNoPatch, {0, 0, 1}, -ray.d, {0, 0}};
+/// Writes the sample field by field in place: built whole in a temporary and
+/// copied, the copy's wide loads waited on the narrow stores just made
+/// (store-to-load forwarding), a fifth of a retrace's own time (not Embree's).
+void setSample(ItemSample& out, const Scene& scene, const Ray& ray, const std::optional<Hit>& hit) {
+    out.toEye = -ray.d;
     if (hit) {
         out.patch = hit->patch;
         out.bary = hit->bary;
         out.normal = scene.patch(hit->patch).shadingNormal(hit->bary);
+    } else {
+        out.patch = kNoPatch;
+        out.bary = {0, 0};
+        out.normal = {0, 0, 1};
     }
-    return out;
 }
 
 /// The camera rays of a row's samples traced together: neighbouring pixels'
@@ -83,7 +89,7 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
                 for (int s = 0; s < samplesPerPixel; ++s) {
                     const size_t i = size_t(x) * size_t(samplesPerPixel) + size_t(s);
                     const size_t at = size_t(s) * buf.pixels() + size_t(y) * size_t(buf.width) + size_t(x);
-                    buf.samples[at] = toSample(scene, row.rays[i], row.hits[i]);
+                    setSample(buf.samples[at], scene, row.rays[i], row.hits[i]);
                 }
         }
     }, tbb::simple_partitioner());
@@ -99,10 +105,14 @@ void ItemBuffer::retrace(const Scene& scene, int layer, uint64_t retrace, uint64
         for (int y = r.begin(); y != r.end(); ++y) {
             Rng rng(seed, streams::itemBufferRetrace(retrace, uint64_t(y)));
             const size_t rowStart = first + size_t(y) * size_t(width);
-            row.rays.clear();
-            for (int x = 0; x < width; ++x) row.rays.push_back(cameraRay(scene, x, y, k, strata[rowStart + size_t(x)], rng.next2D()));
+            // Assigned, not pushed: push_back's reference put each ray in a
+            // temporary first (the same stall as above).
+            row.rays.resize(size_t(width));
+            for (int x = 0; x < width; ++x)
+                row.rays[size_t(x)] = cameraRay(scene, x, y, k, strata[rowStart + size_t(x)], rng.next2D());
             row.trace(scene);
-            for (int x = 0; x < width; ++x) samples[rowStart + size_t(x)] = toSample(scene, row.rays[size_t(x)], row.hits[size_t(x)]);
+            for (int x = 0; x < width; ++x)
+                setSample(samples[rowStart + size_t(x)], scene, row.rays[size_t(x)], row.hits[size_t(x)]);
         }
     }, tbb::simple_partitioner());
 }
