@@ -116,5 +116,42 @@ TEST(EyeEstimator, DeferredSamplesAverageEveryLayerAsTheRotationDoesOverACycle) 
     EXPECT_GT(largestDifference(partial.deferred, partial.perPixel), 1e-3);
 }
 
+// A glossy sample whose patch takes no light along ±d (or none on the side
+// its f weighs) skips f: its estimate must be what a trace of light there
+// gives, Le alone. Against the same incoming with each black I replaced by
+// 1e-30, which nothing skips, the sums agree to float rounding; with the
+// sides of the skip's test swapped they would differ by the light of the
+// other side, about the whole estimate.
+TEST(EyeEstimator, PatchesInTheDarkGiveWhatATraceOfLightWould) {
+    const EyeScene s = eyeScene();
+    EyeSampling sampling;
+    sampling.samplesPerPixel = 4;
+    sampling.samplesPerIteration = 0;
+    sampling.defer = false;  // every sample through phongMany
+    const size_t n = s.geometry.size(), pixels = size_t(kRes) * size_t(kRes);
+    Rng rng(5, 0);
+    size_t glossyDark = 0;
+    for (int round = 0; round < 4; ++round) {
+        PatchIncoming dark = incomingOf(n, round + 1), trace = dark;
+        for (size_t i = 0; i < n; ++i) {
+            const float u = rng.next1D();  // a quarter black on both sides, half on one
+            if (u < 0.5f) dark.minus[i] = Rgb();
+            if (u < 0.25f || u >= 0.75f) dark.plus[i] = Rgb();
+            trace.minus[i] = dark.minus[i].isBlack() ? Rgb(1e-30f) : dark.minus[i];
+            trace.plus[i] = dark.plus[i].isBlack() ? Rgb(1e-30f) : dark.plus[i];
+            glossyDark += !s.geometry.materials[s.geometry.material[i]].diffuse && u < 0.75f;
+        }
+        const Vec3 d = uniformSphere(rng.next2D());
+        for (bool twoWay : {true, false}) {
+            EyeEstimator a(*s.scene, s.geometry, sampling, 3), b(*s.scene, s.geometry, sampling, 3);
+            std::vector<double> skipped(3 * pixels, 0.0), traced(3 * pixels, 0.0);
+            a.accumulate(dark, d, twoWay ? kTwoPi : kFourPi, twoWay, 0, skipped);
+            b.accumulate(trace, d, twoWay ? kTwoPi : kFourPi, twoWay, 0, traced);
+            EXPECT_LT(largestDifference(skipped, traced), 1e-6) << "round " << round << " two-way " << twoWay;
+        }
+    }
+    EXPECT_GT(glossyDark, 0u) << "the glossy blocks have patches in the dark";
+}
+
 }  // namespace
 }  // namespace rb
