@@ -68,7 +68,7 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
         for (int y = r.begin(); y != r.end(); ++y) {
             Rng rng(seed, streams::itemBufferRow(uint64_t(y)));
             std::vector<uint32_t> stratum(static_cast<size_t>(samplesPerPixel));
-            row.rays.clear();
+            row.rays.resize(size_t(buf.width) * size_t(samplesPerPixel));  // assigned below, as retrace() does
             for (int x = 0; x < buf.width; ++x) {
                 size_t pixel = size_t(y) * size_t(buf.width) + size_t(x);
                 // Layer s holds a random stratum of each pixel, not the same one
@@ -80,7 +80,7 @@ ItemBuffer ItemBuffer::build(const Scene& scene, int samplesPerPixel, uint64_t s
                 for (int s = 0; s < samplesPerPixel; ++s) {
                     Vec2 u = rng.next2D();
                     const int c = k > 1 ? int(stratum[size_t(s)]) : 0;
-                    row.rays.push_back(cameraRay(scene, x, y, k, c, u));
+                    row.rays[size_t(x) * size_t(samplesPerPixel) + size_t(s)] = cameraRay(scene, x, y, k, c, u);
                     buf.strata[size_t(s) * buf.pixels() + pixel] = uint8_t(c);
                 }
             }
@@ -106,7 +106,7 @@ void ItemBuffer::retrace(const Scene& scene, int layer, uint64_t retrace, uint64
             Rng rng(seed, streams::itemBufferRetrace(retrace, uint64_t(y)));
             const size_t rowStart = first + size_t(y) * size_t(width);
             // Assigned, not pushed: push_back's reference put each ray in a
-            // temporary first (the same stall as above).
+            // temporary first (the same stall as setSample's).
             row.rays.resize(size_t(width));
             for (int x = 0; x < width; ++x)
                 row.rays[size_t(x)] = cameraRay(scene, x, y, k, strata[rowStart + size_t(x)], rng.next2D());
