@@ -49,23 +49,6 @@ struct SceneHandle {
     SceneHandle& operator=(const SceneHandle&) = delete;
 };
 
-/// Offset scale for a point: relative to its largest coordinate, with an
-/// absolute floor of kRayEpsilon for scenes whose coordinates are below 1.
-///
-/// 1e-4 relative is ~800 float ulps (2^-23 ≈ 1.2e-7) of the coordinate
-/// magnitude, far above the few-ulp error of a hit point rebuilt from
-/// barycentrics or from o + t·d (for t up to ~100·|p|), and still invisible:
-/// 0.05 mm in the 556 mm Cornell box, 0.1 mm in a metre-sized room.
-constexpr float kRayEpsilon = 1e-4f;
-
-float offsetScale(Vec3 p) { return kRayEpsilon * std::max(1.0f, maxAbsComponent(p)); }
-
-/// p pushed off its surface (normal n) towards the side `towards` points to.
-Vec3 offsetPoint(Vec3 p, Vec3 n, Vec3 towards) {
-    float side = dot(towards, n) >= 0 ? 1.0f : -1.0f;
-    return p + n * (side * offsetScale(p));
-}
-
 /// Rays per Embree stream call: a stack buffer, enough for Embree to form
 /// full packets of 16.
 constexpr size_t kStream = 64;
@@ -216,27 +199,6 @@ bool RayCaster::occluded(const Ray& ray) const {
     rtcOccluded1(m_impl->scene.scene, &context, &r);
     // Embree marks an occluded ray by setting tfar to -inf.
     return r.tfar < 0.0f;
-}
-
-Ray spawnRay(Vec3 p, Vec3 ng, Vec3 d) {
-    // Moving the origin off the plane to d's side means the ray can only move
-    // away from the plane, so tMin = 0 cannot produce a self-hit, even at grazing
-    // angles where a tMin offset along d would not help.
-    return Ray{offsetPoint(p, ng, d), d, 0.0f, INFINITY};
-}
-
-Ray stopShortOf(const Ray& ray, float t) { return Ray{ray.o, ray.d, ray.tMin, t * (1.0f - kRayEpsilon)}; }
-
-Ray spawnRayTo(Vec3 p, Vec3 ng, Vec3 q, Vec3 nq) {
-    Vec3 o = offsetPoint(p, ng, q - p);
-    // The target is pulled off its own surface towards the origin's side, so
-    // the segment's two ends lie strictly in front of both surfaces.
-    Vec3 target = lengthSquared(nq) > 0 ? offsetPoint(q, nq, o - q) : q;
-    Vec3 d = target - o;
-    float dist = length(d);
-    if (!(dist > 0)) return Ray{o, ng, 0.0f, 0.0f};  // coincident ends: nothing can block
-    // A relative shortening on top, so rounding in t cannot reach q's surface.
-    return Ray{o, d / dist, 0.0f, dist * (1.0f - kRayEpsilon)};
 }
 
 }  // namespace rb
