@@ -4,7 +4,9 @@ find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(raybundle_python raybundle_module.cpp)
+# NO_EXTRAS: no -flto, which would recompile only this file (the libraries
+# are not LTO objects) and warn of serial LTRANS jobs at every link.
+pybind11_add_module(raybundle_python NO_EXTRAS raybundle_module.cpp)
 set_target_properties(raybundle_python PROPERTIES OUTPUT_NAME raybundle)
 target_link_libraries(raybundle_python PRIVATE rb_transport rb_scene rb_image rb_render TBB::tbb rb_warnings)
 
