@@ -65,8 +65,8 @@ inline Vec3 offsetPoint(Vec3 p, Vec3 n, Vec3 towards) {
 
 // The spawns are inline, as Camera::generateRay is: called across files,
 // each returned its Ray through memory, and the copy into the caller's
-// batch waited on those narrow stores (store-to-load forwarding; a fifth
-// of the eye's direct-light loop, docs/performance.md).
+// batch waited on those narrow stores (store-to-load forwarding: about
+// half of spawnRayTo's time in the eye's direct light, docs/performance.md).
 
 /// Ray leaving surface point p (geometric normal ng) in direction d, with its
 /// origin pushed off the surface to the side d goes to, so that it cannot hit
