@@ -7,6 +7,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -100,19 +101,36 @@ void ItemBuffer::retrace(const Scene& scene, int layer, uint64_t retrace, uint64
     RB_CHECK(layer >= 0 && layer < samplesPerPixel);
     const int k = gridSide(samplesPerPixel);
     const size_t first = size_t(layer) * pixels();
-    tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& r) {
-        RowTracer row;
-        for (int y = r.begin(); y != r.end(); ++y) {
-            Rng rng(seed, streams::itemBufferRetrace(retrace, uint64_t(y)));
-            const size_t rowStart = first + size_t(y) * size_t(width);
+    // A task traces a band of kTileSide rows, its rays in tiles of
+    // kTileSide × kTileSide pixels: Embree's coherent streams form packets
+    // of consecutive rays, and a square's rays stay closer together than a
+    // row's. Each row keeps its own random stream, in x order.
+    constexpr int kTileSide = 4;
+    tbb::parallel_for(tbb::blocked_range<int>(0, (height + kTileSide - 1) / kTileSide, 1),
+                      [&](const tbb::blocked_range<int>& r) {
+        RowTracer band;
+        for (int b = r.begin(); b != r.end(); ++b) {
+            const int y0 = b * kTileSide, rows = std::min(kTileSide, height - y0);
+            // Ray of (x, y0 + j): the tiles before x's, then rows of its tile.
+            const auto at = [&](int x, int j) {
+                const int x0 = x - x % kTileSide, across = std::min(kTileSide, width - x0);
+                return size_t(x0) * size_t(rows) + size_t(j * across + (x - x0));
+            };
             // Assigned, not pushed: push_back's reference put each ray in a
             // temporary first (the same stall as setSample's).
-            row.rays.resize(size_t(width));
-            for (int x = 0; x < width; ++x)
-                row.rays[size_t(x)] = cameraRay(scene, x, y, k, strata[rowStart + size_t(x)], rng.next2D());
-            row.trace(scene);
-            for (int x = 0; x < width; ++x)
-                setSample(samples[rowStart + size_t(x)], scene, row.rays[size_t(x)], row.hits[size_t(x)]);
+            band.rays.resize(size_t(width) * size_t(rows));
+            for (int j = 0; j < rows; ++j) {
+                Rng rng(seed, streams::itemBufferRetrace(retrace, uint64_t(y0 + j)));
+                const size_t rowStart = first + size_t(y0 + j) * size_t(width);
+                for (int x = 0; x < width; ++x)
+                    band.rays[at(x, j)] = cameraRay(scene, x, y0 + j, k, strata[rowStart + size_t(x)], rng.next2D());
+            }
+            band.trace(scene);
+            for (int j = 0; j < rows; ++j) {
+                const size_t rowStart = first + size_t(y0 + j) * size_t(width);
+                for (int x = 0; x < width; ++x)
+                    setSample(samples[rowStart + size_t(x)], scene, band.rays[at(x, j)], band.hits[at(x, j)]);
+            }
         }
     }, tbb::simple_partitioner());
 }
