@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rb {
 namespace {
@@ -122,6 +123,20 @@ TEST(EyeEstimator, DeferredSamplesAverageEveryLayerAsTheRotationDoesOverACycle) 
 // 1e-30, which nothing skips, the sums agree to float rounding; with the
 // sides of the skip's test swapped they would differ by the light of the
 // other side, about the whole estimate.
+// The dark skips test I's bits: +0 alone is dark. The smallest denormal is
+// light (skipping it would drop a term isBlack() keeps), and so are -0 and
+// NaN, which isBlack() would call black and non-black.
+TEST(EyeEstimator, OnlyPlusZeroIsDark) {
+    const float tiny = std::numeric_limits<float>::denorm_min();
+    EXPECT_TRUE(zeroBits(Rgb()));
+    EXPECT_FALSE(zeroBits(Rgb(0, 0, tiny)));
+    EXPECT_FALSE(zeroBits(Rgb(tiny, 0, 0)));
+    EXPECT_FALSE(zeroBits(Rgb(-0.0f, 0, 0)));
+    EXPECT_FALSE(zeroBits(Rgb(0, std::numeric_limits<float>::quiet_NaN(), 0)));
+    EXPECT_TRUE(noLight(Rgb(), Rgb(1.0f), false));
+    EXPECT_FALSE(noLight(Rgb(), Rgb(tiny), true));
+}
+
 TEST(EyeEstimator, PatchesInTheDarkGiveWhatATraceOfLightWould) {
     const EyeScene s = eyeScene();
     EyeSampling sampling;

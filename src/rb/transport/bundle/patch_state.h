@@ -8,6 +8,7 @@
 #include "rb/core/rgb.h"
 #include "rb/geometry/patch.h"
 
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -34,6 +35,14 @@ inline Rgb evalBsdf(const BundleMaterial& m, Vec3 wi, Vec3 wo) {
     return m.bsdf->eval(wi, wo, TransportMode::Radiance);
 }
 
+/// Whether incoming radiance is +0 in every channel, read from its bits: one
+/// integer test where Rgb::isBlack() makes three NaN-aware float compares,
+/// in the dark skips below, which every patch and pixel sample runs. The two
+/// differ only on -0, which radiance never is (the skips rely on that too).
+inline bool zeroBits(const Rgb& I) {
+    return (std::bit_cast<uint32_t>(I.r) | std::bit_cast<uint32_t>(I.g) | std::bit_cast<uint32_t>(I.b)) == 0;
+}
+
 /// An opaque point-symmetric BSDF (Bsdf::pointSymmetric) is nonzero in at
 /// most one of f(-in, wo) and f(in, wo): the one whose wi lies on wo's side.
 struct OneSided {
@@ -43,7 +52,7 @@ struct OneSided {
     Rgb minusIn(Rgb f) const { return plus ? Rgb(0.0f) : f; }
     Rgb plusIn(Rgb f) const { return plus ? f : Rgb(0.0f); }
     /// Whether the light f would weigh, I(wi) (I(+d) only two-way), is black.
-    bool dark(Rgb Iminus, Rgb Iplus, bool twoWay) const { return plus ? !twoWay || Iplus.isBlack() : Iminus.isBlack(); }
+    bool dark(Rgb Iminus, Rgb Iplus, bool twoWay) const { return plus ? !twoWay || zeroBits(Iplus) : zeroBits(Iminus); }
 };
 /// Whether no light arrives along ±d (I(-d), and I(+d) two-way, black). Then
 /// a reflection adds w f I = +0 whatever f is, so f need not be evaluated:
@@ -51,7 +60,7 @@ struct OneSided {
 /// patches are crossed by no line of an iteration's map: on the sphere-flake
 /// (57,668 patches, 256² transfer map) 96% of the patches and 45% of the
 /// glossy pixels' samples take no light along ±d.
-inline bool noLight(Rgb Iminus, Rgb Iplus, bool twoWay) { return Iminus.isBlack() && (!twoWay || Iplus.isBlack()); }
+inline bool noLight(Rgb Iminus, Rgb Iplus, bool twoWay) { return zeroBits(Iminus) && (!twoWay || zeroBits(Iplus)); }
 inline OneSided oneSided(Vec3 in, Vec3 wo) {
     const bool plus = in.z * wo.z > 0;
     return {plus ? in : -in, plus};
