@@ -41,9 +41,10 @@ void setSample(ItemSample& out, const Scene& scene, const Ray& ray, const std::o
     }
 }
 
-/// The camera rays of a row's samples traced together: neighbouring pixels'
-/// rays are coherent, and Embree's packets trace them 2.4 times as fast as
-/// one at a time (bench_ray_caster) with the same hits.
+/// The camera rays of a row's samples (build) or of a band of rows (retrace)
+/// traced together: neighbouring pixels' rays are coherent, and Embree's
+/// packets trace them 2.4 times as fast as one at a time (bench_ray_caster)
+/// with the same hits.
 struct RowTracer {
     std::vector<Ray> rays;
     std::vector<std::optional<Hit>> hits;
