@@ -141,18 +141,20 @@ inline void rasterizeTriangle(const MapTriangle& tri, int n, int yBegin, int yEn
     }
     // Depth = Σ E_k z_k / area2 is linear in the raster position: step it along
     // with the edge functions (double, so that the steps do not drift).
+    const double invArea2 = 1.0 / double(area2);
     const auto depthAt = [&](const int64_t (&e)[3]) {
-        return (double(e[0]) * double(z[0]) + double(e[1]) * double(z[1]) + double(e[2]) * double(z[2])) *
-               (1.0 / double(area2));
+        return (double(e[0]) * double(z[0]) + double(e[1]) * double(z[1]) + double(e[2]) * double(z[2])) * invArea2;
+    };
+    const auto inside = [&](int64_t e0, int64_t e1, int64_t e2) {
+        return e0 >= bias[0] && e1 >= bias[1] && e2 >= bias[2];
     };
     if (x0 == x1 && y0 == y1) {
         // One lattice point in the box, as most of a fine mesh's triangles on
         // the map have: no steps, and the depth only where it is inside (the
         // loop below would give it the same bits).
-        if (rowE[0] >= bias[0] && rowE[1] >= bias[1] && rowE[2] >= bias[2]) emit(x0, y0, float(depthAt(rowE)));
+        if (inside(rowE[0], rowE[1], rowE[2])) emit(x0, y0, float(depthAt(rowE)));
         return;
     }
-    const double invArea2 = 1.0 / double(area2);
     double rowDepth = depthAt(rowE);
     const double one = double(kSubPixelOne);
     const double depthDx = -one * (double(dy[0]) * double(z[0]) + double(dy[1]) * double(z[1]) +
@@ -167,7 +169,7 @@ inline void rasterizeTriangle(const MapTriangle& tri, int n, int yBegin, int yEn
         int64_t e0 = rowE[0], e1 = rowE[1], e2 = rowE[2];
         double depth = rowDepth;
         for (int px = x0; px <= x1; ++px) {
-            if (e0 >= bias[0] && e1 >= bias[1] && e2 >= bias[2]) emit(px, py, float(depth));
+            if (inside(e0, e1, e2)) emit(px, py, float(depth));
             e0 -= dy[0] << kSubPixelBits;
             e1 -= dy[1] << kSubPixelBits;
             e2 -= dy[2] << kSubPixelBits;
