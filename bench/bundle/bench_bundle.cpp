@@ -127,6 +127,21 @@ void BM_MapStretches(benchmark::State& state) {
     measure(state, scene, settings, options);
 }
 
+/// Issue 13's goal 2: the Cornell box at 10k, 100k and 1M patches as
+/// `raybundle render cornell --patches P --map-resolution 1024 --resolution
+/// 256x256` runs it, 2 threads (the final gather on, as Auto turns it on for
+/// this image, but before its first pass at estimate 1000). Args: patches,
+/// direct light (0 shadow rays, the default; 1 the pure method).
+void BM_CornellScale(benchmark::State& state) {
+    const Scene& scene = cornell(int(state.range(0)), 256);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    RenderSettings settings;
+    BundleOptions options;
+    options.mapResolution = 1024;
+    options.direct = state.range(1) == 0 ? BundleOptions::Direct::Shadow : BundleOptions::Direct::Bundle;
+    measure(state, scene, settings, options);
+}
+
 void report(benchmark::State& state, const BundleIteration& it, int64_t n) {
     const PhaseTimes& t = it.times();
     state.counters["patches"] = double(it.geometry().size());
@@ -165,6 +180,13 @@ BENCHMARK(BM_SphereFlake)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);
+
+BENCHMARK(BM_CornellScale)
+    ->ArgNames({"patches", "pureBundle"})
+    ->ArgsProduct({{10000, 100000, 1000000}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 
 BENCHMARK(BM_MapStretches)
     ->ArgNames({"mapKiB", "threads"})
