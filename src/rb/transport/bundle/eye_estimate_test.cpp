@@ -117,12 +117,6 @@ TEST(EyeEstimator, DeferredSamplesAverageEveryLayerAsTheRotationDoesOverACycle) 
     EXPECT_GT(largestDifference(partial.deferred, partial.perPixel), 1e-3);
 }
 
-// A glossy sample whose patch takes no light along ±d (or none on the side
-// its f weighs) skips f: its estimate must be what a trace of light there
-// gives, Le alone. Against the same incoming with each black I replaced by
-// 1e-30, which nothing skips, the sums agree to float rounding; with the
-// sides of the skip's test swapped they would differ by the light of the
-// other side, about the whole estimate.
 // The dark skips test I's bits: +0 alone is dark. The smallest denormal is
 // light (skipping it would drop a term isBlack() keeps), and so are -0 and
 // NaN, which isBlack() would call black and non-black.
@@ -135,8 +129,17 @@ TEST(EyeEstimator, OnlyPlusZeroIsDark) {
     EXPECT_FALSE(zeroBits(Rgb(0, std::numeric_limits<float>::quiet_NaN(), 0)));
     EXPECT_TRUE(noLight(Rgb(), Rgb(1.0f), false));
     EXPECT_FALSE(noLight(Rgb(), Rgb(tiny), true));
+    // A glossy sample's side test reads the same bits, on the side f weighs.
+    EXPECT_TRUE((OneSided{Vec3(0, 0, 1), false}).dark(Rgb(), Rgb(1.0f), true));
+    EXPECT_FALSE((OneSided{Vec3(0, 0, 1), true}).dark(Rgb(), Rgb(-0.0f, 0, 0), true));
 }
 
+// A glossy sample whose patch takes no light along ±d (or none on the side
+// its f weighs) skips f: its estimate must be what a trace of light there
+// gives, Le alone. Against the same incoming with each black I replaced by
+// 1e-30, which nothing skips, the sums agree to float rounding; with the
+// sides of the skip's test swapped they would differ by the light of the
+// other side, about the whole estimate.
 TEST(EyeEstimator, PatchesInTheDarkGiveWhatATraceOfLightWould) {
     const EyeScene s = eyeScene();
     EyeSampling sampling;
