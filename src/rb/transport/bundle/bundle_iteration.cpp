@@ -228,8 +228,8 @@ void BundleIteration::saveState(StateWriter& out) const {
     out.state("direct-sum", m_directSum);
     out.state("gather-sum", m_gatherSum);
     out.values("indirect-average.front", m_indirect.front);
-    out.value("indirect-average.backs", uint64_t(m_indirect.backPatch.size()));
-    out.values("indirect-average.back-patch", m_indirect.backPatch);
+    out.value("indirect-average.backs", uint64_t(m_indirect.back.size()));
+    out.values("indirect-average.back-patch", m_indirect.backPatches());
     out.values("indirect-average.back", m_indirect.back);
     out.value("indirect-average.count", m_indirect.count);
     out.values("indirect-average.walk-front", m_indirect.walkFront);
@@ -277,11 +277,11 @@ void BundleIteration::loadState(StateReader& in) {
     in.values("indirect-average.front", m_indirect.front);
     const uint64_t backs = in.value<uint64_t>("indirect-average.backs");
     if (backs > m_geometry.size()) in.fail("indirect-average.backs", "is more than the patches");
-    m_indirect.backPatch.resize(size_t(backs));
+    std::vector<uint32_t> backPatches(static_cast<size_t>(backs));
     m_indirect.back.resize(size_t(backs));
-    in.values("indirect-average.back-patch", m_indirect.backPatch);
+    in.values("indirect-average.back-patch", backPatches);
     in.values("indirect-average.back", m_indirect.back);
-    if (!m_indirect.indexBacks()) in.fail("indirect-average.back-patch", "is not increasing patch numbers");
+    if (!m_indirect.setBacks(backPatches)) in.fail("indirect-average.back-patch", "is not increasing patch numbers");
     m_indirect.count = in.value<int64_t>("indirect-average.count");
     in.values("indirect-average.walk-front", m_indirect.walkFront);
     in.values("indirect-average.walk-back", m_indirect.walkBack);

@@ -264,7 +264,7 @@ TEST(DirectLight, TheCornellBoxKeepsOneSlotAPatch) {
 // glossy patches or not (L and I for ±d, and the one slot), 48 without; the
 // final gather's irradiance averages add 12 per diffuse patch where it runs
 // (Auto turns it on for an image small against the map, as these 8² ones),
-// 16 more per patch whose back light has reached, and 32 per 64 patches for
+// 12 more per patch whose back light has reached, and 32 per 64 patches for
 // the indexes of both. The lamps of two
 // colours add the kept samples' emitter index (4 B) and the panel's second
 // sums (12 B per panel patch).
@@ -283,12 +283,12 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         EXPECT_EQ(BundleIteration(*scene, RenderSettings(), pure).stateBytesPerPatch(), 48.0) << name;
         BundleIteration final(*scene, RenderSettings(), withFinal);
         for (int k = 0; k < 10; ++k) final.step(true);
-        const std::vector<uint32_t>& backs = final.indirectAverage().backPatch;
+        const std::vector<uint32_t> backs = final.indirectAverage().backPatches();
         const size_t n = scene->patches().size(), words = (n + 63) / 64;
         size_t diffuse = 0;
         for (const Patch& p : scene->patches()) diffuse += scene->materials()[p.material].bsdf->isDiffuse();
         EXPECT_EQ(final.stateBytesPerPatch(),
-                  double(64 * n + 12 * diffuse + 16 * backs.size() + 32 * words) / double(n))
+                  double(64 * n + 12 * diffuse + 12 * backs.size() + 32 * words) / double(n))
             << name;
         if (name == "cornell-glossy") {
             EXPECT_LT(diffuse, n) << "the glossy blocks keep no front sums";

@@ -120,7 +120,6 @@ void IndirectAverage::resize(const PatchGeometry& geometry, int walkLength) {
         }
     m_diffuse.count();
     front.assign(diffuse, Rgb());
-    backPatch.clear();
     back.clear();
     m_hasBack.clear(patches);
     m_newBacks.assign(m_hasBack.words.size(), 0);
@@ -137,40 +136,43 @@ template <class SumOf>
 void IndirectAverage::giveBacks(SumOf&& sumOf) {
     size_t given = 0;
     for (uint64_t w : m_newBacks) given += size_t(std::popcount(w));
-    // Merged from the end, in place: the lists grow by exactly what they take.
-    const size_t old = backPatch.size(), total = old + given;
-    backPatch.reserve(total);
+    // Merged from the end, in place: the list grows by exactly what it takes.
+    // Walking the patches down, a patch that had a back takes the last sum
+    // not yet moved, and a new one its first.
+    const size_t old = back.size(), total = old + given;
     back.reserve(total);
-    backPatch.resize(total);
     back.resize(total);
     size_t i = old, out = total;
-    for (size_t w = m_newBacks.size(); w-- > 0;) {
-        for (uint64_t bits = m_newBacks[w]; bits != 0;) {
+    for (size_t w = m_newBacks.size(); w-- > 0 && out != i;) {
+        const uint64_t fresh = m_newBacks[w];
+        for (uint64_t bits = m_hasBack.words[w] | fresh; bits != 0;) {
             const int top = 63 - std::countl_zero(bits);
-            bits &= ~(uint64_t(1) << top);
-            const uint32_t p = uint32_t(w * 64 + size_t(top));
-            for (; i > 0 && backPatch[i - 1] > p; --i) {
-                --out;
-                backPatch[out] = backPatch[i - 1];
-                back[out] = back[i - 1];
-            }
-            --out;
-            backPatch[out] = p;
-            back[out] = sumOf(p);
+            const uint64_t bit = uint64_t(1) << top;
+            bits &= ~bit;
+            back[--out] = (fresh & bit) ? sumOf(uint32_t(w * 64 + size_t(top))) : back[--i];
         }
+    }
+    RB_CHECK(out == i);
+    for (size_t w = 0; w < m_newBacks.size(); ++w) {
         m_hasBack.words[w] |= m_newBacks[w];
         m_newBacks[w] = 0;
     }
-    RB_CHECK(out == i);
     m_hasBack.count();
 }
 
-bool IndirectAverage::indexBacks() {
-    if (back.size() != backPatch.size()) return false;
+std::vector<uint32_t> IndirectAverage::backPatches() const {
+    std::vector<uint32_t> out;
+    out.reserve(back.size());
+    m_hasBack.each(0, m_hasBack.words.size(), [&](size_t patch, size_t) { out.push_back(uint32_t(patch)); });
+    return out;
+}
+
+bool IndirectAverage::setBacks(std::span<const uint32_t> patches) {
+    if (back.size() != patches.size()) return false;
     m_hasBack.clear(m_patches);
-    for (size_t k = 0; k < backPatch.size(); ++k) {
-        const uint32_t p = backPatch[k];
-        if (p >= m_patches || (k > 0 && p <= backPatch[k - 1])) return false;
+    for (size_t k = 0; k < patches.size(); ++k) {
+        const uint32_t p = patches[k];
+        if (p >= m_patches || (k > 0 && p <= patches[k - 1])) return false;
         m_hasBack.words[p / 64] |= uint64_t(1) << (p % 64);
     }
     m_hasBack.count();
@@ -179,7 +181,7 @@ bool IndirectAverage::indexBacks() {
 
 size_t IndirectAverage::bytes() const {
     return (front.capacity() + back.capacity() + walkFront.capacity() + walkBack.capacity()) * sizeof(Rgb) +
-           backPatch.capacity() * sizeof(uint32_t) + m_diffuse.bytes() + m_hasBack.bytes() +
+           m_diffuse.bytes() + m_hasBack.bytes() +
            m_newBacks.capacity() * sizeof(uint64_t);
 }
 

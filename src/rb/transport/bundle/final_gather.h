@@ -33,6 +33,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace rb {
@@ -53,8 +54,7 @@ namespace rb {
 /// and a mean reads the same bits as from a sum per side and patch.
 struct IndirectAverage {
     std::vector<Rgb> front;          ///< per diffuse patch, in patch order
-    std::vector<uint32_t> backPatch; ///< increasing: the patches with a back sum
-    std::vector<Rgb> back;           ///< their sums, in the same order
+    std::vector<Rgb> back;           ///< the back sums, in the order of their patches (backPatches())
     int64_t count = 0;
     /// Adds this iteration's I(±d) (d the current direction, w the transfer
     /// weight). With walks of D > 1 iterations (D-step), iteration k of a walk
@@ -70,9 +70,11 @@ struct IndirectAverage {
     Rgb mean(const PatchGeometry& geometry, uint32_t patch, Vec3 toward) const;
     /// Patch i's back sum, or nullptr where it has none.
     const Rgb* backOf(uint32_t patch) const;
-    /// Rebuilds the index of backPatch (after a checkpoint set it); false
-    /// where its ids are not increasing ids of the patches.
-    bool indexBacks();
+    /// The patches with a back sum, increasing (a checkpoint's list of them).
+    std::vector<uint32_t> backPatches() const;
+    /// Gives exactly `patches` their back sums, `back` (a checkpoint's);
+    /// false where they are not increasing ids of the patches, one per sum.
+    bool setBacks(std::span<const uint32_t> patches);
     size_t bytes() const;
 
     std::vector<Rgb> walkFront, walkBack;  ///< the current walk's iterations (D-step), per patch
@@ -106,7 +108,7 @@ private:
         }
     };
     /// Gives a back to each patch marked in m_newBacks, with the sum
-    /// sumOf(patch), keeping backPatch in order; clears the marks.
+    /// sumOf(patch), keeping `back` in patch order; clears the marks.
     template <class SumOf>
     void giveBacks(SumOf&& sumOf);
     size_t m_patches = 0;

@@ -96,18 +96,19 @@ TEST(IndirectAverage, ReadsTheSumsOfEverySideBitForBit) {
                     ASSERT_EQ(average.backOf(i) != nullptr, !reference.back[i].isBlack()) << i << " after " << k;
                     reached += !reference.back[i].isBlack();
                 }
-                EXPECT_EQ(average.backPatch.size(), reached);
+                EXPECT_EQ(average.back.size(), reached);
                 grewLate = grewLate || (k > 0 && reached > backsSeen && backsSeen > 0);
                 backsSeen = reached;
             }
             EXPECT_TRUE(grewLate) << "the backs were all given at once";
             EXPECT_LE(backsSeen, diffuse);
             EXPECT_GT(backsSeen, diffuse / 2);
-            EXPECT_TRUE(average.indexBacks());
+            EXPECT_TRUE(average.setBacks(average.backPatches()));
         }
 }
 
-// A checkpoint's backs are taken only as increasing numbers of the scene's patches.
+// A checkpoint's backs are taken only as increasing numbers of the scene's
+// patches, one per sum, and read back as they were given.
 TEST(IndirectAverage, IndexesOnlyIncreasingPatchNumbers) {
     const auto scene = test::litOnBothSides(100);
     PatchGeometry g = PatchGeometry::build(scene->patches());
@@ -116,17 +117,15 @@ TEST(IndirectAverage, IndexesOnlyIncreasingPatchNumbers) {
     ASSERT_GT(n, 65u);
     IndirectAverage average;
     average.resize(g, 1);
-    average.backPatch = {3, 64, n - 1};
     average.back.assign(3, Rgb(1.0f));
-    ASSERT_TRUE(average.indexBacks());
+    const std::vector<uint32_t> good{3, 64, n - 1};
+    ASSERT_TRUE(average.setBacks(good));
+    EXPECT_EQ(average.backPatches(), good);
     EXPECT_EQ(average.backOf(64), &average.back[1]);
     EXPECT_EQ(average.backOf(63), nullptr);
-    for (const std::vector<uint32_t>& bad : {std::vector<uint32_t>{3, 3, n - 1}, {64, 3, n - 1}, {3, 64, n}}) {
-        average.backPatch = bad;
-        EXPECT_FALSE(average.indexBacks()) << bad[0] << " " << bad[1] << " " << bad[2];
-    }
-    average.backPatch = {3, 64};
-    EXPECT_FALSE(average.indexBacks()) << "a sum without its patch";
+    for (const std::vector<uint32_t>& bad : {std::vector<uint32_t>{3, 3, n - 1}, {64, 3, n - 1}, {3, 64, n}})
+        EXPECT_FALSE(average.setBacks(bad)) << bad[0] << " " << bad[1] << " " << bad[2];
+    EXPECT_FALSE(average.setBacks(std::vector<uint32_t>{3, 64})) << "a sum without its patch";
 }
 
 }  // namespace
