@@ -10,6 +10,7 @@
 //
 // A field:  u16 name length, the name, u8 kind, u64 count, count elements.
 
+#include "rb/core/packed_rgb.h"
 #include "rb/core/rgb.h"
 #include "rb/core/vec.h"
 
@@ -41,8 +42,10 @@ template <> struct FieldType<float> { static constexpr FieldKind kind = FieldKin
 template <> struct FieldType<double> { static constexpr FieldKind kind = FieldKind::F64; static constexpr size_t elements = 1; };
 template <> struct FieldType<Rgb> { static constexpr FieldKind kind = FieldKind::F32; static constexpr size_t elements = 3; };
 template <> struct FieldType<Vec3> { static constexpr FieldKind kind = FieldKind::F32; static constexpr size_t elements = 3; };
+template <> struct FieldType<PackedRgb> { static constexpr FieldKind kind = FieldKind::U32; static constexpr size_t elements = 1; };
 static_assert(sizeof(Rgb) == 3 * sizeof(float) && std::is_trivially_copyable_v<Rgb>);
 static_assert(sizeof(Vec3) == 3 * sizeof(float) && std::is_trivially_copyable_v<Vec3>);
+static_assert(sizeof(PackedRgb) == sizeof(uint32_t) && std::is_trivially_copyable_v<PackedRgb>);
 
 /// Prefixes the names of the fields written or read while it lives with
 /// "name.", so that a component writes its fields under its owner's name.

@@ -34,7 +34,7 @@ namespace rb {
 // 5: the shadow rays' state in one slot per patch (DirectAverage); 6: the final gather's back sums only
 // where light reached a back (IndirectAverage); 7: the eye's deferred sums per deferrable patch, not per patch;
 // 8: the final gather's front sums per diffuse patch, not per patch
-inline constexpr uint32_t kCheckpointVersion = 8;
+inline constexpr uint32_t kCheckpointVersion = 9;
 
 /// What a checkpoint says of the run besides the integrator's state.
 struct CheckpointInfo {

@@ -16,6 +16,8 @@
 //   [0x2e1 · 2^52, +2^52)         the eye's shadow rays: (round << 20) + row task
 //   [0x2f1 · 2^52, +2^52)         the final gather's rays: (round << 20) + row task
 //   [0x2c1 · 2^52, +2^52)         the item buffer's retraces: (retrace << 24) + image row
+//   [0x2a1 · 2^52, +2^52)         the rounding of the patches' packed radiance: (iteration << 1) + pass
+//                                 (a key of mix64, not a pcg32 stream: radianceRounding())
 //
 // Across the chains of one run (MPI ranks, `--rank`) the seed differs
 // instead: rankSeed(seed, rank) seeds chain `rank`, and every stream above
@@ -36,6 +38,18 @@ inline constexpr uint64_t kPatchDirect = 0x2d1ull << 52;
 inline constexpr uint64_t kEyeDirect = 0x2e1ull << 52;
 inline constexpr uint64_t kFinalGather = 0x2f1ull << 52;
 inline constexpr uint64_t kItemRetrace = 0x2c1ull << 52;
+inline constexpr uint64_t kRadianceRounding = 0x2a1ull << 52;
+/// φ·2^64: consecutive integers times it are far apart for mix64.
+inline constexpr uint64_t kGolden = 0x9e3779b97f4a7c15ull;
+
+/// The splitmix64 finalizer: a bijection of 64-bit integers whose every
+/// output bit depends on every input bit, for numbers that need a hash of a
+/// key rather than a sequence.
+constexpr uint64_t mix64(uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
 
 /// Light chain c of the light methods.
 constexpr uint64_t lightChain(uint64_t chain) { return chain; }
@@ -61,10 +75,14 @@ constexpr uint64_t finalGather(uint64_t round, uint64_t task) { return kFinalGat
 /// generator.
 constexpr uint64_t rankSeed(uint64_t seed, uint64_t rank) {
     if (rank == 0) return seed;
-    uint64_t z = seed + rank * 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
+    return mix64(seed + rank * kGolden);
+}
+
+/// The key of the rounding of the patches' packed radiance (PatchRadiance)
+/// written by pass `pass` of iteration `iteration` (0: the direct light D,
+/// 1: the reflection) in a run seeded `seed`.
+constexpr uint64_t radianceRounding(uint64_t seed, uint64_t iteration, uint64_t pass) {
+    return mix64(seed ^ mix64(kRadianceRounding + (iteration << 1) + pass));
 }
 
 }  // namespace rb::streams

@@ -39,6 +39,8 @@ TEST(Streams, TheUsesOfOneRunHaveDisjointRanges) {
         {"final gather", streams::finalGather(0, 0), streams::finalGather(iterations - 1, perIteration - 1)},
         {"item retraces", streams::itemBufferRetrace(0, 0),
          streams::itemBufferRetrace((uint64_t(1) << 28) - 1, (uint64_t(1) << 24) - 1)},
+        // A key of mix64 rather than a pcg32 stream, kept apart all the same.
+        {"radiance rounding", streams::kRadianceRounding, streams::kRadianceRounding + 2 * iterations - 1},
     });
     // A light run: up to 65536 chains (or, with a sequence, one chain drawing
     // from the sequence alone) and the emitter image.

@@ -267,11 +267,11 @@ inline constexpr double kBundleMaxEdgeFraction = 1.0 / 16.0;
 /// (contact_split.h; a patch average would mix a buried part in).
 void prepareBundleScene(LoadOptions& options, bool edgeFractionGiven = false);
 
-/// What the method keeps per patch: radiance L and incoming I for ±d (the
-/// direct light D is computed into L), the direct light's running average or
-/// kept sample (16 B), the normal, area and material, and per-iteration
-/// tables (patch_state.h).
-inline constexpr double kBundleBytesPerPatch = 120;
+/// What the method keeps per patch: radiance L (packed, 8 B) and incoming I
+/// (24 B) for ±d (the direct light D is computed into L), the direct light's
+/// running average or kept sample (16 B), the normal, area and material, and
+/// per-iteration tables (patch_state.h).
+inline constexpr double kBundleBytesPerPatch = 104;
 
 /// The memory a render of a scene of `size` will take, the scene's own
 /// included (patch state, item buffer, image, visibility map), before anything

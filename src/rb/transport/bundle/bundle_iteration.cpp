@@ -99,7 +99,9 @@ BundleIteration::BundleIteration(const Scene& scene, const RenderSettings& setti
     // L_0 = Le (transported part, plus the direct light D), known along the
     // first pair ±d_1 only: the reflection of m_I, still black.
     m_d = uniformSphere(m_directions->next2D());
+    m_L.rounding = streams::radianceRounding(m_seed, 0, 0);
     if (m_direct) m_direct->patchDirect(m_d, 0, m_L, directAverage());
+    m_L.rounding = streams::radianceRounding(m_seed, 0, 1);
     reflect(m_geometry, m_I, m_d, m_d, m_weight, m_options.twoWay, m_L, m_direct ? &m_L : nullptr);
 }
 
@@ -182,11 +184,13 @@ void BundleIteration::step(bool estimateImage) {
     if (m_direct && withSource) {
         auto t2 = Clock::now();
         const bool sampleAveraged = (m_iterations + 1) % (int64_t(D) * m_options.patchDirectEvery) == 0;
+        m_L.rounding = streams::radianceRounding(m_seed, uint64_t(m_iterations + 1), 0);
         m_direct->patchDirect(next, m_iterations + 1, m_L, directAverage(), sampleAveraged);
         m_times.direct += secondsSince(t2);
     }
     auto t1 = Clock::now();
     const PatchRadiance* direct = m_direct ? &m_L : nullptr;
+    m_L.rounding = streams::radianceRounding(m_seed, uint64_t(m_iterations + 1), 1);
     if (m_options.scheme == BundleOptions::Scheme::Semi) {
         // α_n = 1/n over the estimated iterations; 1 (normal iteration) during burn-in.
         const float alpha = estimateImage ? 1.0f / float(m_bundleSum.count) : 1.0f;
@@ -340,9 +344,9 @@ std::vector<double> BundleIteration::limitWeights() const {
 double BundleIteration::stateBytesPerPatch() const {
     const size_t n = m_geometry.size();
     if (n == 0) return 0;
-    const size_t planes = m_L.plus.capacity() + m_L.minus.capacity() + m_I.plus.capacity() + m_I.minus.capacity() +
-                          m_average.front.capacity() + m_average.back.capacity();
-    return double(planes * sizeof(Rgb) + m_directAverage.bytes() + m_indirect.bytes()) / double(n);
+    const size_t planes = m_I.plus.capacity() + m_I.minus.capacity() + m_average.front.capacity() + m_average.back.capacity();
+    const size_t radiance = (m_L.plus.capacity() + m_L.minus.capacity()) * sizeof(PackedRgb);
+    return double(planes * sizeof(Rgb) + radiance + m_directAverage.bytes() + m_indirect.bytes()) / double(n);
 }
 
 double BundleIteration::bytesPerPatch() const {

@@ -82,7 +82,7 @@ public:
     /// plus the static data the iteration reads (normal, 1/A, material: 20 B).
     double bytesPerPatch() const;
     /// The iteration state alone, per patch: what changes from one iteration
-    /// to the next. L and I for ±d (48 B), the shadow rays' slots and second
+    /// to the next. L for ±d (packed, 8 B) and I for ±d (24 B), the shadow rays' slots and second
     /// sums (DirectAverage), semi-iteration's and the final gather's averages.
     double stateBytesPerPatch() const;
     /// Fragment lists / id buffer, which scale with the map, not the patches.

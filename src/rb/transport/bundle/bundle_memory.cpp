@@ -35,11 +35,11 @@ MemoryEstimate estimateBundleMemory(const SceneSize& size, const BundleOptions& 
     double perPatch = kBundleBytesPerPatch;
     if (options.scheme == BundleOptions::Scheme::Semi) perPatch += 24;  // the running average L_n
     // The final gather's IndirectAverage (counted for Auto too: a bound): a
-    // front's sums (a bound: only diffuse patches have one), a back's with
-    // its patch number where light reaches it (12 + 4), the indexes of both
-    // (32 B per 64 patches); D-step's walk, per side.
+    // front's sums (a bound: only diffuse patches have one), a back's where
+    // light reaches it (12), the indexes of both (32 B per 64 patches);
+    // D-step's walk, per side.
     const bool finalGather = options.finalGather != BundleOptions::FinalGatherMode::Off;
-    if (finalGather) perPatch += 12 + 16 + 32.0 / 64;
+    if (finalGather) perPatch += 12 + 12 + 32.0 / 64;
     if (finalGather && options.scheme == BundleOptions::Scheme::DStep) perPatch += 24;
     // The eye's side and slot of each patch (EyeEstimator; its deferred sums below).
     if (options.eye == BundleOptions::EyeEstimate::Phong) perPatch += 1 + 4;

@@ -123,7 +123,7 @@ inline double leavingRadiance(const BundleIteration& it) {
     double sum = 0, area = 0;
     for (size_t i = 0; i < g.size(); ++i) {
         const double a = 1.0 / double(g.invArea[i]);
-        sum += a * double((L.plus[i] + L.minus[i]).average());
+        sum += a * double((L.plusOf(i) + L.minusOf(i)).average());
         area += a;
     }
     return (it.options().twoWay ? 1.0 : 2.0) * sum / area;

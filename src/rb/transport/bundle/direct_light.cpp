@@ -26,9 +26,8 @@ double toUnit(uint64_t x) { return double(x >> 11) * 0x1p-53; }
 
 /// f·Ē of diffuse patch i on the side each of ±d leaves from (`plusFront`: +d
 /// leaves from its front); fOverCount is its diffuse f over the estimates' count.
-void sendAverage(const DirectAverage& average, size_t i, Rgb fOverCount, bool plusFront, Rgb& plus, Rgb& minus) {
-    plus = fOverCount * average.sum(i, plusFront);
-    minus = fOverCount * average.sum(i, !plusFront);
+void sendAverage(const DirectAverage& average, size_t i, Rgb fOverCount, bool plusFront, PatchRadiance& out) {
+    out.set(i, fOverCount * average.sum(i, plusFront), fOverCount * average.sum(i, !plusFront));
 }
 
 /// A diffuse patch's word in DirectAverage::Slot, before any second sum: its
@@ -230,8 +229,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 if (through && !averaged) {
                     const Rgb fp = average ? evalBsdf(m, q.in, q.out1) : q.fp;
                     const Rgb fm = average ? evalBsdf(m, q.in, -q.out1) : q.fm;
-                    out.plus[i] = fp * q.G;
-                    out.minus[i] = fm * q.G;
+                    out.set(i, fp * q.G, fm * q.G);
                 }
                 if (average && !m.diffuse) {
                     average->keep(i, q.in, through ? q.s : 0.0f);
@@ -242,19 +240,19 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                 if (!averaged) return;
                 if (through && !q.G.isBlack() && !average->add(i, q.in.z > 0, q.G))
                     firsts[i / kPatchChunk].push_back({i, q.G, q.plusFront});
-                sendAverage(*average, i, m.diffuseF * invCount, q.plusFront, out.plus[i], out.minus[i]);
+                sendAverage(*average, i, m.diffuseF * invCount, q.plusFront, out);
             };
             pending.clear();
             rays.clear();
             for (size_t i = lo; i < hi; ++i) {
-                out.plus[i] = out.minus[i] = Rgb();
+                out.plus[i] = out.minus[i] = PackedRgb();
                 const Patch& patch = m_geometry.patches[i];
                 const Frame f = m_geometry.frame(i);
                 const BundleMaterial& m = m_geometry.materials[m_geometry.material[i]];
                 const Vec3 out1 = f.toLocal(d);
                 if (average && !sampleAveraged) {
                     if (m.diffuse) {
-                        sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out.plus[i], out.minus[i]);
+                        sendAverage(*average, i, m.diffuseF * invCount, out1.z > 0, out);
                         continue;
                     }
                     const uint32_t e = average->lastEmission.empty() ? 0 : average->lastEmission[i];
@@ -262,8 +260,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
                     if (s == 0) continue;
                     const Rgb G = m_emissions[e] * s;
                     const Vec3 in = average->lastIn(i);
-                    out.plus[i] = evalBsdf(m, in, out1) * G;
-                    out.minus[i] = evalBsdf(m, in, -out1) * G;
+                    out.set(i, evalBsdf(m, in, out1) * G, evalBsdf(m, in, -out1) * G);
                     continue;
                 }
                 Vec3 x = patch.point(uniformTriangle(rng.next2D()));
@@ -303,7 +300,7 @@ void DirectLight::patchDirect(Vec3 d, int64_t iteration, PatchRadiance& out, Dir
         for (const FirstOnSecond& f : chunk) {
             average->addSecond(f.patch, f.E);
             const BundleMaterial& m = m_geometry.materials[m_geometry.material[f.patch]];
-            sendAverage(*average, f.patch, m.diffuseF * invCount, f.plusFront, out.plus[f.patch], out.minus[f.patch]);
+            sendAverage(*average, f.patch, m.diffuseF * invCount, f.plusFront, out);
         }
 }
 

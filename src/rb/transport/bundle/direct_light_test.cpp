@@ -144,7 +144,7 @@ TEST(DirectLight, GlossyPatchesSendTheirLastSampleWithoutBias) {
     // Power sent along ±d by the glossy patches: Σ A_i (D_i(+d) + D_i(−d)).
     auto power = [&](const PatchRadiance& D) {
         double sum = 0;
-        for (size_t i : glossy) sum += double((D.plus[i] + D.minus[i]).average()) / double(geometry.invArea[i]);
+        for (size_t i : glossy) sum += double((D.plusOf(i) + D.minusOf(i)).average()) / double(geometry.invArea[i]);
         return sum;
     };
     DirectAverage freshAverage, keptAverage;
@@ -181,38 +181,54 @@ struct LitOnBothSides {
           direct(*scene, geometry, shadowMaterials(*scene, BundleOptions()), 3) {}
 };
 
-// A diffuse patch's averaged direct light is, after every iteration, its mean
-// fresh estimate so far on each side (the same light samples: the RNG is per
-// iteration), up to the rounding of a sum of up to kIterations floats (2^-24
-// each, ~4e-6 in all), the iteration that gives a side its second sum included.
+// A diffuse patch's averaged direct light is, after every iteration, the mean
+// of its fresh estimates so far on each side (the same light samples: the RNG
+// is per iteration; a fresh estimate is what an empty average holds after
+// that one iteration), up to the rounding of a sum of up to kIterations
+// floats (2^-24 each, ~4e-6 in all), the iteration that gives a side its
+// second sum included. D sends f times that mean, packed: within one quantum
+// of it (less than 1/127.5 of its brightest channel, packed_rgb_test.cpp).
 TEST(DirectLight, DiffusePatchesAverageTheLightOnBothSides) {
     constexpr int kIterations = 64;
     const LitOnBothSides s;
     const size_t n = s.geometry.size();
     DirectAverage average;
     PatchRadiance averaged, fresh;
-    std::vector<Rgb> freshPlus(n), freshMinus(n);
+    std::vector<Rgb> freshFront(n), freshBack(n);
     const Vec3 d(0, 0.6f, 0.8f);  // +d leaves the panel's front (+z), −d its back
-    size_t off = 0;
+    size_t off = 0, sentOff = 0;
+    const auto within = [](Rgb got, Rgb want) {
+        const float q = want.maxComponent() / 127.5f * (1 + 1e-5f);
+        return std::fabs(got.r - want.r) <= q && std::fabs(got.g - want.g) <= q && std::fabs(got.b - want.b) <= q;
+    };
     for (int k = 0; k < kIterations; ++k) {
         s.direct.patchDirect(d, k, averaged, &average, true);
-        s.direct.patchDirect(d, k, fresh, nullptr);
+        DirectAverage one = s.direct.emptyAverage();
+        s.direct.patchDirect(d, k, fresh, &one, true);
+        ASSERT_EQ(average.count, k + 1);
         for (size_t i = 0; i < n; ++i) {
-            if (!s.geometry.materials[s.geometry.material[i]].diffuse) continue;
-            freshPlus[i] += fresh.plus[i];
-            freshMinus[i] += fresh.minus[i];
-            const Rgb plus = freshPlus[i] / float(k + 1), minus = freshMinus[i] / float(k + 1);
+            const BundleMaterial& m = s.geometry.materials[s.geometry.material[i]];
+            if (!m.diffuse) continue;
+            freshFront[i] += one.sum(i, true);
+            freshBack[i] += one.sum(i, false);
+            const Rgb front = freshFront[i] / float(k + 1), back = freshBack[i] / float(k + 1);
+            const Rgb meanFront = average.sum(i, true) / float(k + 1), meanBack = average.sum(i, false) / float(k + 1);
             for (int c = 0; c < 3; ++c)
-                off += std::fabs(averaged.plus[i][c] - plus[c]) > 1e-5f * plus[c] ||
-                       std::fabs(averaged.minus[i][c] - minus[c]) > 1e-5f * minus[c];
+                off += std::fabs(meanFront[c] - front[c]) > 1e-5f * front[c] ||
+                       std::fabs(meanBack[c] - back[c]) > 1e-5f * back[c];
+            // +d leaves the side that it points out of.
+            const bool plusFront = dot(s.geometry.normals[i], d) > 0;
+            sentOff += !within(averaged.plusOf(i), m.diffuseF * (plusFront ? meanFront : meanBack)) ||
+                       !within(averaged.minusOf(i), m.diffuseF * (plusFront ? meanBack : meanFront));
         }
     }
     EXPECT_EQ(off, 0u);
+    EXPECT_EQ(sentOff, 0u);
     size_t panel = 0, bothLit = 0;
     for (size_t i = 0; i < n; ++i) {
         const bool isPanel = s.scene->patch(uint32_t(i)).object == 0;
         panel += isPanel;
-        bothLit += isPanel && freshPlus[i].average() > 0 && freshMinus[i].average() > 0;
+        bothLit += isPanel && freshFront[i].average() > 0 && freshBack[i].average() > 0;
     }
     EXPECT_GT(panel, 50u);
     EXPECT_EQ(bothLit, panel);
@@ -260,15 +276,16 @@ TEST(DirectLight, TheCornellBoxKeepsOneSlotAPatch) {
     EXPECT_EQ(average.bytes(), 16 * geometry.size());
 }
 
-// Issue 13's goal: 64 bytes of iteration state per patch with shadow rays,
-// glossy patches or not (L and I for ±d, and the one slot), 48 without; the
+// Issue 13's goal is at most 64 bytes of iteration state per patch: 48 with
+// shadow rays, glossy patches or not (L for ±d packed, 8 B, I for ±d, 24 B,
+// and the one slot, 16 B), 32 without; the
 // final gather's irradiance averages add 12 per diffuse patch where it runs
 // (Auto turns it on for an image small against the map, as these 8² ones),
 // 12 more per patch whose back light has reached, and 32 per 64 patches for
 // the indexes of both. The lamps of two
 // colours add the kept samples' emitter index (4 B) and the panel's second
 // sums (12 B per panel patch).
-TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
+TEST(DirectLight, IterationStateIsFortyEightBytesAPatch) {
     LoadOptions lo;
     lo.width = lo.height = 8;
     lo.targetPatches = 2000;
@@ -279,8 +296,8 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         const auto scene = loadScene(name, lo);
         BundleIteration it(*scene, RenderSettings(), shadow);
         for (int k = 0; k < 10; ++k, it.step(true))  // past a patch-direct-every of 8
-            EXPECT_EQ(it.stateBytesPerPatch(), 64.0) << name << " after " << k;
-        EXPECT_EQ(BundleIteration(*scene, RenderSettings(), pure).stateBytesPerPatch(), 48.0) << name;
+            EXPECT_EQ(it.stateBytesPerPatch(), 48.0) << name << " after " << k;
+        EXPECT_EQ(BundleIteration(*scene, RenderSettings(), pure).stateBytesPerPatch(), 32.0) << name;
         BundleIteration final(*scene, RenderSettings(), withFinal);
         for (int k = 0; k < 10; ++k) final.step(true);
         const std::vector<uint32_t> backs = final.indirectAverage().backPatches();
@@ -288,7 +305,7 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         size_t diffuse = 0;
         for (const Patch& p : scene->patches()) diffuse += scene->materials()[p.material].bsdf->isDiffuse();
         EXPECT_EQ(final.stateBytesPerPatch(),
-                  double(64 * n + 12 * diffuse + 12 * backs.size() + 32 * words) / double(n))
+                  double(48 * n + 12 * diffuse + 12 * backs.size() + 32 * words) / double(n))
             << name;
         if (name == "cornell-glossy") {
             EXPECT_LT(diffuse, n) << "the glossy blocks keep no front sums";
@@ -316,9 +333,9 @@ TEST(DirectLight, IterationStateIsSixtyFourBytesAPatch) {
         lamps += p.object >= 2;
     }
     const double n = double(twoSided->patches().size());
-    EXPECT_GE(it.stateBytesPerPatch(), 68.0 + 12.0 * double(panel) / n);
+    EXPECT_GE(it.stateBytesPerPatch(), 52.0 + 12.0 * double(panel) / n);
     // Lamp patches may get a second sum too (DiffusePatchesAverageTheLightOnBothSides).
-    EXPECT_LE(it.stateBytesPerPatch(), 68.0 + 12.0 * double(panel + lamps) / n);
+    EXPECT_LE(it.stateBytesPerPatch(), 52.0 + 12.0 * double(panel + lamps) / n);
 }
 
 // A checkpoint's direct average is read back only with a layout this scene
@@ -366,9 +383,8 @@ TEST(DirectLight, KeptSamplesRememberTheirEmitter) {
         for (size_t i = 0; i < n; ++i) {
             if (s.geometry.materials[s.geometry.material[i]].diffuse) continue;
             ++glossy;
-            lit += !fresh.plus[i].isBlack() || !fresh.minus[i].isBlack();
-            differ += std::memcmp(&kept.plus[i], &fresh.plus[i], sizeof(Rgb)) != 0 ||
-                      std::memcmp(&kept.minus[i], &fresh.minus[i], sizeof(Rgb)) != 0;
+            lit += !fresh.plusOf(i).isBlack() || !fresh.minusOf(i).isBlack();
+            differ += kept.plus[i] != fresh.plus[i] || kept.minus[i] != fresh.minus[i];
         }
     }
     EXPECT_FALSE(average.lastEmission.empty());
@@ -403,14 +419,16 @@ TEST(DirectLight, ReflectionAddsDComputedIntoTheRadianceItself) {
         reflect(box.geometry, incoming, d, dNext, transferWeight(twoWay), twoWay, inPlace, &inPlace);
         size_t lit = 0, differ = 0, litDark = 0;
         for (size_t i = 0; i < n; ++i) {
-            lit += !D.plus[i].isBlack();
-            differ += std::memcmp(&apart.plus[i], &inPlace.plus[i], sizeof(Rgb)) != 0 ||
-                      std::memcmp(&apart.minus[i], &inPlace.minus[i], sizeof(Rgb)) != 0;
+            lit += !D.plusOf(i).isBlack();
+            differ += apart.plus[i] != inPlace.plus[i] || apart.minus[i] != inPlace.minus[i];
             if (!dark[i] || box.scene->materials()[box.scene->patch(i).material].isEmitter()) continue;
-            // Nothing to reflect: L is D alone (two-way; one-way, L(-d') is 0).
-            litDark += !D.plus[i].isBlack();
-            EXPECT_EQ(apart.plus[i], D.plus[i]) << i;
-            EXPECT_EQ(apart.minus[i], twoWay ? D.minus[i] : Rgb()) << i;
+            // Nothing to reflect: L is D alone (two-way; one-way, L(-d') is 0),
+            // packed again from its own unpacked value: exactly that value
+            // (a brightest mantissa rounded down to 127 may come back as 254
+            // of the binade below, the same value in other bits).
+            litDark += !D.plusOf(i).isBlack();
+            EXPECT_EQ(apart.plusOf(i), D.plusOf(i)) << i;
+            EXPECT_EQ(apart.minusOf(i), twoWay ? D.minusOf(i) : Rgb()) << i;
         }
         EXPECT_GT(lit, n / 4) << "twoWay " << twoWay;
         EXPECT_GT(litDark, n / 10) << "twoWay " << twoWay;

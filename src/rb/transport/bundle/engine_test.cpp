@@ -47,8 +47,7 @@ void finish(PatchSet& s) {
     s.radiance.resize(s.patches.size());
     for (size_t i = 0; i < s.patches.size(); ++i) {
         // Distinct radiance per patch and side, so that any swapped pair shows.
-        s.radiance.plus[i] = Rgb(1.0f + float(i), 0.5f * float(i), 0.1f);
-        s.radiance.minus[i] = Rgb(0.3f, 2.0f + float(i), 0.25f * float(i));
+        s.radiance.set(i, Rgb(1.0f + float(i), 0.5f * float(i), 0.1f), Rgb(0.3f, 2.0f + float(i), 0.25f * float(i)));
     }
 }
 
@@ -100,8 +99,8 @@ TEST(Engines, PainterMisordersTiltedPatchesThatOverlapInDepth) {
     s.patches.push_back(makeFlatPatch({-1, -1, 0}, {1, -1, 0}, {0, 1, 8}, 0, 0));        // A
     s.patches.push_back(makeFlatPatch({-0.2f, -0.9f, 2}, {0.2f, -0.9f, 2}, {0, -0.8f, 2}, 0, 0));  // B
     finish(s);
-    s.radiance.plus = {Rgb(1, 0, 0), Rgb(0, 1, 0)};   // A red, B green along +d
-    s.radiance.minus = {Rgb(0, 0, 1), Rgb(0, 0, 0)};  // A blue along -d, B dark
+    s.radiance.set(0, Rgb(1, 0, 0), Rgb(0, 0, 1));  // A red along +d, blue along -d
+    s.radiance.set(1, Rgb(0, 1, 0), Rgb(0, 0, 0));  // B green along +d, dark along -d
     auto exact = makeExactEngine();
     auto painter = makePainterEngine();
     // Average over random rasters: the estimate of I_B(-d) = A(B,A,-d)/A_B · L_A(+d)

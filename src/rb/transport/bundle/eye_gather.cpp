@@ -47,8 +47,8 @@ LineSample sampleLine(const LineIndex& lines, const GatherLines& g, int px, int 
     }
     if (own == hits.size()) return out;
     out.valid = true;
-    out.minus = own > 0 ? g.radiance.plus[hits[own - 1].patch] : g.environment;
-    out.plus = own + 1 < hits.size() ? g.radiance.minus[hits[own + 1].patch] : g.environment;
+    out.minus = own > 0 ? g.radiance.plusOf(hits[own - 1].patch) : g.environment;
+    out.plus = own + 1 < hits.size() ? g.radiance.minusOf(hits[own + 1].patch) : g.environment;
     return out;
 }
 

@@ -48,8 +48,10 @@ TEST(EyeGather, ReadsWhatThePointSeesAlongBothDirections) {
     PatchRadiance radiance;
     radiance.resize(patches.size());
     for (size_t i = 0; i < patches.size(); ++i) {
-        radiance.plus[i] = sendsPlus(squareOf[i]);
-        radiance.minus[i] = sendsMinus(squareOf[i]);
+        radiance.set(i, sendsPlus(squareOf[i]), sendsMinus(squareOf[i]));
+        // Small integers: packed exactly, whatever the rounding.
+        ASSERT_EQ(radiance.plusOf(i), sendsPlus(squareOf[i]));
+        ASSERT_EQ(radiance.minusOf(i), sendsMinus(squareOf[i]));
     }
     const Rgb env(0.25f, 0.5f, 0.75f);
     auto engine = makeExactEngine();

@@ -40,8 +40,8 @@ public:
         incoming.plus.assign(patches, Rgb());
         incoming.minus.assign(patches, Rgb());
         m_ids.assign(size_t(n) * size_t(n), kNoPatch);
-        const Rgb* Lplus = job.radiance.plus.data();
-        const Rgb* Lminus = job.radiance.minus.data();
+        const PackedRgb* Lplus = job.radiance.plus.data();
+        const PackedRgb* Lminus = job.radiance.minus.data();
         Rgb* Iplus = incoming.plus.data();
         Rgb* Iminus = incoming.minus.data();
         uint32_t* ids = m_ids.data();
@@ -56,8 +56,8 @@ public:
                 if (j == kNoPatch) {
                     Iminus[i] += env;
                 } else {
-                    Iminus[i] += Lplus[j];
-                    if (twoWay) Iplus[j] += Lminus[i];
+                    Iminus[i] += unpack(Lplus[j]);
+                    if (twoWay) Iplus[j] += unpack(Lminus[i]);
                 }
             });
         }

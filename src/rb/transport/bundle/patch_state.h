@@ -5,8 +5,10 @@
 
 #include "rb/bsdf/bsdf.h"
 #include "rb/core/frame.h"
+#include "rb/core/packed_rgb.h"
 #include "rb/core/rgb.h"
 #include "rb/geometry/patch.h"
+#include "rb/sampling/streams.h"
 
 #include <bit>
 #include <cstdint>
@@ -109,10 +111,25 @@ struct PatchGeometry {
     static PatchGeometry build(std::span<const Patch> patches);
 };
 
-/// L_i(+d) and L_i(-d): radiance leaving patch i along ±d.
+/// L_i(+d) and L_i(-d): radiance leaving patch i along ±d, packed
+/// (PackedRgb): 8 bytes per patch where two Rgb take 24. L lives one
+/// iteration and is only read as what a sender sends, so the packing's
+/// unbiased rounding leaves every iteration's estimate unbiased
+/// (docs/algorithms.md, packed radiance). A pass that writes L rounds with
+/// the dither of `rounding`, which its caller sets for that pass, and of the
+/// patch's index alone: the bits depend neither on the threads nor on the
+/// order of the writes.
 struct PatchRadiance {
-    std::vector<Rgb> plus, minus;
-    void resize(size_t n) { plus.assign(n, Rgb()); minus.assign(n, Rgb()); }
+    std::vector<PackedRgb> plus, minus;
+    uint64_t rounding = 0;
+    void resize(size_t n) { plus.assign(n, {}); minus.assign(n, {}); }
+    Rgb plusOf(size_t i) const { return unpack(plus[i]); }
+    Rgb minusOf(size_t i) const { return unpack(minus[i]); }
+    void set(size_t i, Rgb p, Rgb m) {
+        const uint64_t dither = streams::mix64(rounding + i * streams::kGolden);
+        plus[i] = pack(p, uint32_t(dither));
+        minus[i] = pack(m, uint32_t(dither >> 32));
+    }
 };
 
 /// I_i(ωi = +d) and I_i(ωi = -d): radiance arriving at patch i from ±d (ωi

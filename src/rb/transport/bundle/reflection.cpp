@@ -59,11 +59,11 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
         const auto source = [&](size_t i, float outZ, Rgb& Lp, Rgb& Lm) {
             const BundleMaterial& m = geometry.materials[geometry.material[i]];
             Lp = withSource && outZ > 0 ? m.transported : Rgb();
-            if (direct) Lp += direct->plus[i];
+            if (direct) Lp += direct->plusOf(i);
             Lm = Rgb();
             if (!twoWay) return;
             Lm = withSource && outZ < 0 ? m.transported : Rgb();
-            if (direct) Lm += direct->minus[i];
+            if (direct) Lm += direct->minusOf(i);
         };
         // L(±d') from f(-in, out) and f(in, out) (and for a BSDF that is not
         // point-symmetric, its values for -out).
@@ -75,24 +75,38 @@ void reflect(const PatchGeometry& geometry, const PatchIncoming& incoming, Vec3 
             source(i, out.z, Lp, Lm);
             Lp += weight * (fMinusIn * Im);
             if (twoWay) Lp += weight * (fPlusIn * Ip);
-            radiance.plus[i] = Lp;
             if (twoWay) {
                 if (m.pointSymmetric)
                     Lm += weight * (fPlusIn * Im + fMinusIn * Ip);  // f(-in, -out) = f(in, out)
                 else
                     Lm += weight * (evalBsdf(m, -in, -out) * Im + evalBsdf(m, in, -out) * Ip);
             }
-            radiance.minus[i] = Lm;
+            radiance.set(i, Lp, Lm);
         };
         pairs.clear();
         for (size_t i = r.begin(); i != r.end(); ++i) {
             if (noLight(incoming.minus[i], incoming.plus[i], twoWay)) {
                 // The reflection would add +0: the source alone, without a
-                // frame or f. Frame(n).toLocal(d').z is dot(d', n) to the bit.
+                // frame or f. Without Le that is D itself, whose packed bits
+                // need no unpacking and packing again (most patches of an
+                // iteration: noLight's comment), nor a write where D was
+                // computed into L.
+                if (!withSource || geometry.materials[geometry.material[i]].transported.isBlack()) {
+                    if (!direct) {
+                        radiance.plus[i] = radiance.minus[i] = PackedRgb();
+                    } else {
+                        if (direct != &radiance) radiance.plus[i] = direct->plus[i];
+                        if (!twoWay)
+                            radiance.minus[i] = PackedRgb();
+                        else if (direct != &radiance)
+                            radiance.minus[i] = direct->minus[i];
+                    }
+                    continue;
+                }
+                // Frame(n).toLocal(d').z is dot(d', n) to the bit.
                 Rgb Lp, Lm;  // not radiance's own: direct may be radiance (D computed into L)
                 source(i, dot(dNext, geometry.normals[i]), Lp, Lm);
-                radiance.plus[i] = Lp;
-                radiance.minus[i] = Lm;
+                radiance.set(i, Lp, Lm);
                 continue;
             }
             const Frame fr = geometry.frame(i);

@@ -47,13 +47,15 @@ void semiIterate(const PatchGeometry& geometry, const PatchIncoming& incoming, V
             // D holds the direct light toward +d' and -d', which leave opposite sides.
             const bool plusIsFront = dot(ng, dNext) > 0;
             if (direct) {
-                front += plusIsFront ? direct->plus[i] : direct->minus[i];
-                back += plusIsFront ? direct->minus[i] : direct->plus[i];
+                front += plusIsFront ? direct->plusOf(i) : direct->minusOf(i);
+                back += plusIsFront ? direct->minusOf(i) : direct->plusOf(i);
             }
             average.front[i] = alpha * front + keep * average.front[i];
             average.back[i] = alpha * back + keep * average.back[i];
-            radiance.plus[i] = plusIsFront ? average.front[i] : average.back[i];
-            radiance.minus[i] = plusIsFront ? average.back[i] : average.front[i];
+            if (plusIsFront)
+                radiance.set(i, average.front[i], average.back[i]);
+            else
+                radiance.set(i, average.back[i], average.front[i]);
         }
     }, tbb::simple_partitioner());
 }

@@ -18,8 +18,8 @@ void gatherIncoming(const TransferJob& job, std::span<const LineFragment> frags,
         incoming.minus.resize(n);
     }
     RB_CHECK(incoming.plus.size() == n && incoming.minus.size() == n);
-    const Rgb* Lplus = job.radiance.plus.data();
-    const Rgb* Lminus = job.radiance.minus.data();
+    const PackedRgb* Lplus = job.radiance.plus.data();
+    const PackedRgb* Lminus = job.radiance.minus.data();
     const float scale = float(job.map.pixelArea());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t c = r.begin(); c != r.end(); ++c) {
@@ -32,9 +32,9 @@ void gatherIncoming(const TransferJob& job, std::span<const LineFragment> frags,
             }
             for (const LineFragment& f : frags.subspan(chunkBegin[c], chunkBegin[c + 1] - chunkBegin[c])) {
                 // Light going along +d arrives from the predecessor: ωi = -d.
-                Iminus[f.patch] += f.pred == kNoPatch ? job.environment : Lplus[f.pred];
+                Iminus[f.patch] += f.pred == kNoPatch ? job.environment : unpack(Lplus[f.pred]);
                 // Light going along -d arrives from the successor: ωi = +d.
-                if (job.twoWay) Iplus[f.patch] += f.succ == kNoPatch ? job.environment : Lminus[f.succ];
+                if (job.twoWay) Iplus[f.patch] += f.succ == kNoPatch ? job.environment : unpack(Lminus[f.succ]);
             }
             if (lastStretch) {
                 for (size_t i = lo; i < hi; ++i) {
