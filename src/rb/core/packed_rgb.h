@@ -31,15 +31,18 @@ struct PackedRgb {
 /// x rounded at random to 8 significant bits per channel shared with its
 /// brightest one: each of the dither's three 10-bit fields (bits 0-9, 10-19,
 /// 20-29) picks the rounding of one channel. x must be finite and not
-/// negative; a brightest channel below 2^-119 (about 1.5e-36) packs to black.
+/// negative (radiance is); a brightest channel below 2^-119 (about 1.5e-36)
+/// packs to black, and so does one from 2^127 (1.7e38) up, infinite or NaN,
+/// whose rounding up could overflow the float.
 inline PackedRgb pack(Rgb x, uint32_t dither) {
     const float M = std::max(x.r, std::max(x.g, x.b));
     const uint32_t Mbits = std::bit_cast<uint32_t>(M);
+    if ((Mbits >> 23) > 253) return {};  // outside the contract (negative: the sign bit)
     // M's binade 2^(K-127) with the significand of M 2^(7-(K-127)) in [128, 256);
     // where that significand passes 255 the next binade is used instead,
     // so that no rounding up can reach 256.
     const uint32_t K = (Mbits >> 23) + ((Mbits & 0x7fffffu) > 0x7f0000u ? 1u : 0u);
-    if (K < 8 || K > 255) return {};  // K > 255: M is not finite, outside the contract
+    if (K < 8) return {};
     const float scale = std::bit_cast<float>((261u - K) << 23);  // 2^(134 - K), exact
     const auto round = [&](float c, uint32_t d) {
         // floor(c scale + u), u = (d + 1/2) 2^-10 uniform on (0, 1): rounds up with probability frac(c scale).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace rb {
@@ -30,6 +31,12 @@ TEST(PackedRgb, BlackIsZeroBitsAndPlusZero) {
     // Below the range (2^-119) the brightest channel packs to black.
     EXPECT_EQ(pack(Rgb(0x1p-120f, 0.0f, 0x1p-121f), 1023).bits, 0u);
     EXPECT_NE(pack(Rgb(0x1p-118f), 0).bits, 0u);
+    // Up to 2^127 the values keep their binade, rounded up as well; from
+    // there on (where rounding up could make an infinity) they are outside the range.
+    const float big = std::nextafter(0x1p127f, 0.0f);
+    EXPECT_LE(std::fabs(unpack(pack(Rgb(big, 0.0f, 1.0f), 1023)).r - big), big / 127.5f);
+    EXPECT_EQ(pack(Rgb(0x1p127f, 1.0f, 1.0f), 0).bits, 0u);
+    EXPECT_EQ(pack(Rgb(std::numeric_limits<float>::infinity(), 1.0f, 1.0f), 0).bits, 0u);
 }
 
 TEST(PackedRgb, ValuesOfEightBitsComeBackExactlyForEveryDither) {
