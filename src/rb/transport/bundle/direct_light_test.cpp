@@ -187,7 +187,8 @@ struct LitOnBothSides {
 // that one iteration), up to the rounding of a sum of up to kIterations
 // floats (2^-24 each, ~4e-6 in all), the iteration that gives a side its
 // second sum included. D sends f times that mean, packed: within one quantum
-// of it (less than 1/127.5 of its brightest channel, packed_rgb_test.cpp).
+// of it (less than 1/127.5 of its brightest channel, packed_rgb_test.cpp),
+// besides the float rounding of f/n·Σ against f·(Σ/n) (a few 2^-24, here 1e-6).
 TEST(DirectLight, DiffusePatchesAverageTheLightOnBothSides) {
     constexpr int kIterations = 64;
     const LitOnBothSides s;
@@ -198,7 +199,7 @@ TEST(DirectLight, DiffusePatchesAverageTheLightOnBothSides) {
     const Vec3 d(0, 0.6f, 0.8f);  // +d leaves the panel's front (+z), −d its back
     size_t off = 0, sentOff = 0;
     const auto within = [](Rgb got, Rgb want) {
-        const float q = want.maxComponent() / 127.5f * (1 + 1e-5f);
+        const float q = want.maxComponent() * (1 / 127.5f + 1e-6f);
         return std::fabs(got.r - want.r) <= q && std::fabs(got.g - want.g) <= q && std::fabs(got.b - want.b) <= q;
     };
     for (int k = 0; k < kIterations; ++k) {
@@ -422,13 +423,11 @@ TEST(DirectLight, ReflectionAddsDComputedIntoTheRadianceItself) {
             lit += !D.plusOf(i).isBlack();
             differ += apart.plus[i] != inPlace.plus[i] || apart.minus[i] != inPlace.minus[i];
             if (!dark[i] || box.scene->materials()[box.scene->patch(i).material].isEmitter()) continue;
-            // Nothing to reflect: L is D alone (two-way; one-way, L(-d') is 0),
-            // packed again from its own unpacked value: exactly that value
-            // (a brightest mantissa rounded down to 127 may come back as 254
-            // of the binade below, the same value in other bits).
+            // Nothing to reflect: L is D alone (two-way; one-way, L(-d') is
+            // 0), D's own packed bits, not packed again.
             litDark += !D.plusOf(i).isBlack();
-            EXPECT_EQ(apart.plusOf(i), D.plusOf(i)) << i;
-            EXPECT_EQ(apart.minusOf(i), twoWay ? D.minusOf(i) : Rgb()) << i;
+            EXPECT_EQ(apart.plus[i], D.plus[i]) << i;
+            EXPECT_EQ(apart.minus[i], twoWay ? D.minus[i] : PackedRgb()) << i;
         }
         EXPECT_GT(lit, n / 4) << "twoWay " << twoWay;
         EXPECT_GT(litDark, n / 10) << "twoWay " << twoWay;

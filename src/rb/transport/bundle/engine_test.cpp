@@ -46,8 +46,15 @@ void finish(PatchSet& s) {
     s.geometry = PatchGeometry::build(s.patches);
     s.radiance.resize(s.patches.size());
     for (size_t i = 0; i < s.patches.size(); ++i) {
-        // Distinct radiance per patch and side, so that any swapped pair shows.
-        s.radiance.set(i, Rgb(1.0f + float(i), 0.5f * float(i), 0.1f), Rgb(0.3f, 2.0f + float(i), 0.25f * float(i)));
+        // Distinct radiance per patch and side, so that any swapped pair
+        // shows: integers below 256 with a brightest channel of at least
+        // 128, which L's packing keeps exactly (a quantum of 1), for up to
+        // 2^14 patches.
+        const float lo = float(i % 128), hi = float((i / 128) % 128);
+        const Rgb plus(128 + lo, hi, 7), minus(3, 128 + hi, lo);
+        s.radiance.set(i, plus, minus);
+        ASSERT_EQ(s.radiance.plusOf(i), plus);
+        ASSERT_EQ(s.radiance.minusOf(i), minus);
     }
 }
 
